@@ -1,0 +1,34 @@
+# One static library per pipeline stage (rangebrep_<stage>), each linking the
+# stages it reads from, and `rangebrep`, the whole library. CGAL is linked only
+# into the stages whose .cc files include it (see DESIGN.md).
+function(rangebrep_stage name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  add_library(rangebrep_${name} STATIC ${ARG_SOURCES})
+  target_include_directories(rangebrep_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+    $<INSTALL_INTERFACE:include>)
+  target_link_libraries(rangebrep_${name} PUBLIC Eigen3::Eigen ${ARG_DEPENDS}
+    PRIVATE ${ARG_PRIVATE_DEPENDS})
+  target_compile_options(rangebrep_${name} PRIVATE -Wall -Wextra)
+  set_property(GLOBAL APPEND PROPERTY RANGEBREP_STAGES rangebrep_${name})
+endfunction()
+
+add_subdirectory(camera)
+add_subdirectory(io)
+add_subdirectory(render)
+add_subdirectory(synth)
+add_subdirectory(eval)
+
+add_library(rangebrep INTERFACE)
+get_property(stages GLOBAL PROPERTY RANGEBREP_STAGES)
+target_link_libraries(rangebrep INTERFACE ${stages})
+
+add_executable(rangebrep_cli)
+add_subdirectory(cli)
+set_target_properties(rangebrep_cli PROPERTIES
+  OUTPUT_NAME rangebrep
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(rangebrep_cli PRIVATE rangebrep CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_include_directories(rangebrep_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(rangebrep_cli PRIVATE -Wall -Wextra)

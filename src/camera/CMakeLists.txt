@@ -1,0 +1,1 @@
+rangebrep_stage(camera SOURCES camera.cc point_grid.cc)

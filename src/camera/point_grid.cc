@@ -1,0 +1,42 @@
+#include "rangebrep/point_grid.h"
+
+#include <algorithm>
+#include <string>
+
+#include "rangebrep/errors.h"
+
+namespace rangebrep {
+
+int PointGrid::CountValid() const {
+  return static_cast<int>(std::count(valid.begin(), valid.end(), 1));
+}
+
+PointGrid MakePointGrid(const RangeImage& image, const Camera& camera) {
+  if (image.width != camera.width || image.height != camera.height) {
+    throw InputError("", "image is " + std::to_string(image.width) + "x" +
+                             std::to_string(image.height) +
+                             " but its camera is " +
+                             std::to_string(camera.width) + "x" +
+                             std::to_string(camera.height));
+  }
+  PointGrid grid;
+  grid.camera = camera;
+  grid.width = image.width;
+  grid.height = image.height;
+  const size_t n = static_cast<size_t>(image.width) * image.height;
+  grid.point_cam.assign(n, Eigen::Vector3d::Zero());
+  grid.valid.assign(n, 0);
+  for (int v = 0; v < image.height; ++v) {
+    for (int u = 0; u < image.width; ++u) {
+      const int i = image.Index(u, v);
+      if (!image.Usable(i)) continue;
+      const double depth = camera.DepthFromRaw(image.raw[i]);
+      if (!(depth > 0.0)) continue;  // also rejects NaN
+      grid.point_cam[i] = camera.Backproject(Eigen::Vector2d(u, v), depth);
+      grid.valid[i] = 1;
+    }
+  }
+  return grid;
+}
+
+}  // namespace rangebrep

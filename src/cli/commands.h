@@ -1,0 +1,17 @@
+// The subcommands of the rangebrep CLI. Each Register* adds one subcommand
+// to app; its callback parses nothing itself beyond CLI11's options, calls
+// the library, and throws InputError (exit 2) or Failure (exit 1).
+#ifndef RANGEBREP_CLI_COMMANDS_H_
+#define RANGEBREP_CLI_COMMANDS_H_
+
+#include <CLI/CLI.hpp>
+
+namespace rangebrep::cli {
+
+void RegisterInfo(CLI::App& app);   // info_command.cc
+void RegisterSynth(CLI::App& app);  // synth_command.cc
+void RegisterEval(CLI::App& app);   // eval_command.cc
+
+}  // namespace rangebrep::cli
+
+#endif  // RANGEBREP_CLI_COMMANDS_H_

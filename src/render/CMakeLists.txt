@@ -1,0 +1,1 @@
+rangebrep_stage(render SOURCES render.cc DEPENDS rangebrep_camera)

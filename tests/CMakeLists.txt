@@ -1,0 +1,29 @@
+# Every tests/*_test.cc is one gtest program; its tests are registered with
+# CTest one by one. RANGEBREP_SHARED_DIR points at ../shared, which tests
+# that use it check for and skip themselves without.
+include(GoogleTest)
+file(GLOB RANGEBREP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(source ${RANGEBREP_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  # <stage>_..._test.cc links only rangebrep_<stage> (and what it needs), so
+  # a stage's tests build without the others; other tests link everything.
+  string(REGEX MATCH "^[a-z]+" stage ${name})
+  if(TARGET rangebrep_${stage})
+    set(lib rangebrep_${stage})
+  else()
+    set(lib rangebrep)
+  endif()
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${lib} GTest::gtest_main
+    nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE
+    RANGEBREP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RANGEBREP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    RANGEBREP_CLI="$<TARGET_FILE:rangebrep_cli>")
+  if(name MATCHES "^cli_")
+    add_dependencies(${name} rangebrep_cli)
+  endif()
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    DISCOVERY_TIMEOUT 60)
+endforeach()

@@ -1,0 +1,96 @@
+// Helpers shared by the tests: temporary folders, the shared data folder,
+// running the CLI.
+#ifndef RANGEBREP_TESTS_TEST_UTIL_H_
+#define RANGEBREP_TESTS_TEST_UTIL_H_
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+namespace rangebrep::testing {
+
+// A fresh folder under the system temp dir, removed when the object dies.
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl =
+        (std::filesystem::temp_directory_path() / "rangebrep-test-XXXXXX")
+            .string();
+    char* made = mkdtemp(tmpl.data());
+    if (made == nullptr) std::abort();
+    path_ = made;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  std::string operator/(const std::string& name) const {
+    return (path_ / name).string();
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+inline std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// ../shared beside the checkout, or "" when it is absent.
+inline std::string SharedDir() {
+  std::filesystem::path dir = RANGEBREP_SHARED_DIR;
+  return std::filesystem::is_directory(dir) ? dir.string() : std::string();
+}
+
+// The data/ folder of the checkout.
+inline std::string DataDir() {
+  return (std::filesystem::path(RANGEBREP_SOURCE_DIR) / "data").string();
+}
+
+// Use as: RANGEBREP_REQUIRE_SHARED(dir, "abw"); skips the test, saying so,
+// when ../shared/<sub> is missing.
+#define RANGEBREP_REQUIRE_SHARED(var, sub)                                  \
+  std::string var = ::rangebrep::testing::SharedDir();                      \
+  if (var.empty() || !std::filesystem::exists(var + "/" + sub)) {           \
+    GTEST_SKIP() << "../shared/" << sub                                     \
+                 << " is absent: this test needs the shared data set";      \
+  }                                                                         \
+  var += "/";                                                               \
+  var += sub
+
+struct CommandResult {
+  int status = -1;  // exit status, or -1 if it did not exit normally
+  std::string output;  // stdout and stderr together
+};
+
+// Runs the rangebrep CLI with the given arguments (already shell-quoted).
+inline CommandResult RunCli(const std::string& args) {
+  std::string command = std::string(RANGEBREP_CLI) + " " + args + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  char buffer[4096];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) {
+    result.output.append(buffer, n);
+  }
+  int status = pclose(pipe);
+  if (WIFEXITED(status)) result.status = WEXITSTATUS(status);
+  return result;
+}
+
+}  // namespace rangebrep::testing
+
+#endif  // RANGEBREP_TESTS_TEST_UTIL_H_
