@@ -8,7 +8,7 @@ foreach(source ${RANGEBREP_TEST_SOURCES})
   # <stage>_..._test.cc links only rangebrep_<stage> (and what it needs), so
   # a stage's tests build without the others; other tests link everything.
   string(REGEX MATCH "^[a-z]+" stage ${name})
-  if(TARGET rangebrep_${stage})
+  if(TARGET rangebrep_${stage} AND NOT stage STREQUAL "cli")
     set(lib rangebrep_${stage})
   else()
     set(lib rangebrep)

@@ -126,6 +126,12 @@ TEST(Camera, AbwCalibrationChosenByFileName) {
   EXPECT_DOUBLE_EQ(other.fx, 1586.072821);
   EXPECT_DOUBLE_EQ(train.depth_offset, 785.410786);
   EXPECT_TRUE(first.IsPinhole());
+  // Image 190 is not image 19; absurd numbers are no image of the first set.
+  EXPECT_DOUBLE_EQ(AbwCamera("abw.test.190.range", 512, 512).depth_offset,
+                   771.016866);
+  EXPECT_DOUBLE_EQ(
+      AbwCamera("abw.test.99999999999999.range", 512, 512).depth_offset,
+      771.016866);
   // USF's range-to-coords for raw value 100 at row 300, column 400.
   const double z = 100 / 0.791686 + 771.016866;
   const Eigen::Vector3d p =

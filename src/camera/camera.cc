@@ -92,7 +92,9 @@ bool Camera::Contains(const Eigen::Vector2d& uv) const {
 Camera AbwCamera(const std::string& file_name, int width, int height) {
   // USF range-to-coords (FORMAT.md): Z = v / SCAL + OFFSET,
   // X = (c - 255) Z / |F|, Y = (r - 255) Z / (C |F|), two calibrations.
-  static const std::regex kImageNumber(R"(abw\.[a-z]+\.(\d+))");
+  // At most 3 digits: an absurd number in a file name is simply not one of
+  // the first calibration's images.
+  static const std::regex kImageNumber(R"(abw\.[a-z]+\.(\d{1,3})(\D|$))");
   std::smatch match;
   int number = -1;
   if (std::regex_search(file_name, match, kImageNumber)) {
