@@ -1,0 +1,47 @@
+// rangebrep eval RESULT SCENE: score a mesh or label image against a scene's
+// ground truth and print one JSON object (scenes/FORMAT.md, scoring).
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli/commands.h"
+#include "rangebrep/eval.h"
+
+namespace rangebrep::cli {
+
+void RegisterEval(CLI::App& app) {
+  struct Args {
+    std::string result;
+    std::string scene;
+    EvalOptions options;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "eval",
+      "Score a result against ground truth: Hoover et al. (1996) region "
+      "metric, normal angles, coverage, depth and corner errors, mesh "
+      "structure; prints one JSON object");
+  cmd->add_option("RESULT", args->result,
+                  "polygon mesh (OFF or PLY) or label image (16-bit PNG, "
+                  "0 = unlabelled; or a SegComp Sun rasterfile)")
+      ->required();
+  cmd->add_option("SCENE_PREFIX", args->scene,
+                  "synthetic scene prefix (PREFIX.labels.png, .gt.json, "
+                  ".gt.off, .camera.json, .depth.png) or a SegComp "
+                  "NAME.range with NAME.gt-seg beside it")
+      ->required();
+  cmd->add_option("--tolerance", args->options.hoover.tolerance,
+                  "Hoover overlap tolerance T, 0.5 < T <= 1")
+      ->capture_default_str();
+  cmd->add_option("--corner-radius", args->options.corner_radius_px,
+                  "a visible corner is found within this many pixel "
+                  "footprints of a result vertex")
+      ->capture_default_str();
+  cmd->callback([args] {
+    const EvalReport report =
+        Evaluate(args->result, args->scene, args->options);
+    std::cout << EvalReportToJson(report) << "\n";
+  });
+}
+
+}  // namespace rangebrep::cli
