@@ -11,27 +11,10 @@
 namespace rangebrep {
 namespace {
 
+using ::rangebrep::testing::ErrorOf;
+using ::rangebrep::testing::Has;
 using ::rangebrep::testing::TempDir;
 using ::rangebrep::testing::WriteText;
-
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-::testing::AssertionResult Has(const std::string& text,
-                               const std::string& part) {
-  if (text.find(part) != std::string::npos) {
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\" lacks \"" << part << "\"";
-}
 
 const char kOrtho[] =
     R"({"model": "orthographic", "width": 256, "height": 256, "cx": 127.5,

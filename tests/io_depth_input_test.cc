@@ -16,26 +16,9 @@
 namespace rangebrep {
 namespace {
 
+using ::rangebrep::testing::ErrorOf;
+using ::rangebrep::testing::Has;
 using ::rangebrep::testing::TempDir;
-
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-::testing::AssertionResult Has(const std::string& text,
-                               const std::string& part) {
-  if (text.find(part) != std::string::npos) {
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\" lacks \"" << part << "\"";
-}
 
 Camera OrthoCamera(int width, int height) {
   Camera camera;

@@ -11,29 +11,12 @@
 namespace rangebrep {
 namespace {
 
+using ::rangebrep::testing::ErrorOf;
+using ::rangebrep::testing::Has;
 using ::rangebrep::testing::TempDir;
 using ::rangebrep::testing::WriteText;
 
 // The InputError message of calling f, or "" if it does not throw one.
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-::testing::AssertionResult Has(const std::string& text,
-                               const std::string& part) {
-  if (text.find(part) != std::string::npos) {
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\" lacks \"" << part << "\"";
-}
-
 TEST(IoFilesTest, ReadsWholeFileWithNulBytes) {
   TempDir dir;
   const std::string bytes("a\0b\xff", 4);

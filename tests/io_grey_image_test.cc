@@ -16,27 +16,10 @@ namespace rangebrep {
 namespace {
 
 using ::rangebrep::testing::ReadText;
+using ::rangebrep::testing::ErrorOf;
+using ::rangebrep::testing::Has;
 using ::rangebrep::testing::TempDir;
 using ::rangebrep::testing::WriteText;
-
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-::testing::AssertionResult Has(const std::string& text,
-                               const std::string& part) {
-  if (text.find(part) != std::string::npos) {
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\" lacks \"" << part << "\"";
-}
 
 // Reading path must fail with a message naming it and holding word.
 void ExpectRefused(const std::string& path, const std::string& word) {

@@ -12,6 +12,8 @@
 #include <iterator>
 #include <string>
 
+#include "rangebrep/errors.h"
+
 namespace rangebrep::testing {
 
 // A fresh folder under the system temp dir, removed when the object dies.
@@ -69,6 +71,27 @@ inline std::string DataDir() {
   }                                                                         \
   var += "/";                                                               \
   var += sub
+
+// The message of the InputError that f() throws, or "" if it throws none.
+template <typename F>
+std::string ErrorOf(F f) {
+  try {
+    f();
+  } catch (const ::rangebrep::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Passes when text contains part, and shows both when it does not.
+inline ::testing::AssertionResult Has(const std::string& text,
+                                      const std::string& part) {
+  if (text.find(part) != std::string::npos) {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure()
+         << "\"" << text << "\" lacks \"" << part << "\"";
+}
 
 struct CommandResult {
   int status = -1;  // exit status, or -1 if it did not exit normally
