@@ -11,6 +11,8 @@ namespace rangebrep::cli {
 void RegisterInfo(CLI::App& app);   // info_command.cc
 void RegisterSynth(CLI::App& app);  // synth_command.cc
 void RegisterEval(CLI::App& app);   // eval_command.cc
+void RegisterSegment(CLI::App& app);  // segment_command.cc
+void RegisterSegcomp(CLI::App& app);  // segcomp_command.cc
 
 }  // namespace rangebrep::cli
 

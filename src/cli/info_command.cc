@@ -25,8 +25,9 @@ void RegisterInfo(CLI::App& app) {
       ->required();
   sub->add_option("--camera", args->read.camera_path,
                   "camera JSON (default: NAME.camera.json beside INPUT)");
-  sub->add_option("--mask", args->read.mask_path,
-                  "region-of-interest mask (default: NAME.mask.png if present)");
+  sub->add_option(
+      "--mask", args->read.mask_path,
+      "region-of-interest mask (default: NAME.mask.png if present)");
   sub->callback([args] {
     args->read.Check();
     const DepthInput input = ReadDepthInput(args->input, args->read);
@@ -45,8 +46,8 @@ void RegisterInfo(CLI::App& app) {
       std::printf(" (fx %.6g, fy %.6g, cx %.6g, cy %.6g)\n", c.fx, c.fy, c.cx,
                   c.cy);
     } else {
-      std::printf(" (pixel size %.6g, cx %.6g, cy %.6g)\n", c.pixel_size,
-                  c.cx, c.cy);
+      std::printf(" (pixel size %.6g, cx %.6g, cy %.6g)\n", c.pixel_size, c.cx,
+                  c.cy);
     }
     std::printf("  camera: %s\n", input.camera_path.empty()
                                       ? "USF ABW calibration (by file name)"

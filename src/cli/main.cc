@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   rangebrep::cli::RegisterInfo(app);
   rangebrep::cli::RegisterSynth(app);
   rangebrep::cli::RegisterEval(app);
+  rangebrep::cli::RegisterSegment(app);
+  rangebrep::cli::RegisterSegcomp(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

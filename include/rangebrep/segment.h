@@ -1,0 +1,101 @@
+// Planar regions, their planes and their adjacency (thesis 3.2.5).
+#ifndef RANGEBREP_SEGMENT_H_
+#define RANGEBREP_SEGMENT_H_
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "rangebrep/edges.h"
+#include "rangebrep/point_grid.h"
+
+namespace rangebrep {
+
+// n.X + d = 0 in the camera frame, n unit and pointing at the sensor.
+struct Plane {
+  Eigen::Vector3d normal_cam = Eigen::Vector3d::UnitZ();
+  double d = 0.0;
+  double SignedDistance(const Eigen::Vector3d& point_cam) const {
+    return normal_cam.dot(point_cam) + d;
+  }
+};
+
+struct Region {
+  int label = 0;        // 1-based, the value in Segmentation::labels
+  int pixel_count = 0;  // pixels in the final label image
+  int fit_count = 0;    // pixels the plane was fitted to
+  Plane plane;
+  double rms_residual = 0.0;  // of the fit, along the normal, depth units
+  Eigen::Vector3d centroid_cam = Eigen::Vector3d::Zero();
+};
+
+struct RegionOptions {
+  // Seeds and growth use pixels with a normal that are neither jump nor roof
+  // edges; a pixel joins a region when its normal is within angle_deg of the
+  // region's running mean normal.
+  double angle_deg = 10.0;
+  int shrink_passes = 0;  // 3x3 erosions before fitting (thesis 3.2.5.2)
+  // Adjacent regions merge when one plane fits each of them with an rms at
+  // most merge_rms_factor times that region's own (or the noise).
+  double merge_rms_factor = 2.0;
+  // Leftover pixels join the neighbouring region whose plane is within
+  // this many noise sigmas (and at least one pixel footprint).
+  double grow_distance_sigmas = 5.0;
+  // Robust refit: drop points farther than this many rms from the plane.
+  double refit_sigmas = 2.5;
+  int min_region_pixels = 0;  // 0 = automatic (from the image size)
+  // Unlabelled pixels this close to a region join the one with the nearest
+  // plane at the end, whatever the distance (mixed pixels, outliers).
+  int fill_passes = 0;
+  // Connected pixels no scale could seed become a region when one plane
+  // fits them with an rms below this many noise sigmas (0: never).
+  double leftover_rms_sigmas = 2.0;
+  void Check() const;
+};
+
+struct Segmentation {
+  int width = 0;
+  int height = 0;
+  std::vector<int> labels;                // 0 = none, else Region::label
+  std::vector<int> labels_before_shrink;  // seeded at the coarsest scale
+  std::vector<int> labels_shrunk;         // the pixels the planes fit
+  std::vector<Region> regions;            // regions[k].label == k + 1
+};
+
+// The normals and roof edges at one window size.
+struct SurfaceScale {
+  int window = 0;
+  NormalMap normals;
+  RoofEdgeMap roofs;
+};
+
+// scales run coarse to fine: each seeds regions only where the coarser
+// ones left pixels unlabelled.
+Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
+                            const std::vector<SurfaceScale>& scales,
+                            const RegionOptions& options = {});
+
+enum class BorderKind { kRoof, kJump, kBoth };
+
+struct RegionAdjacency {
+  int label_a = 0;  // label_a < label_b
+  int label_b = 0;
+  BorderKind kind = BorderKind::kRoof;
+  int border_pixels = 0;  // 4-neighbour pixel pairs along the shared border
+};
+
+struct AdjacencyOptions {
+  // Regions separated by at most this many unlabelled pixels touch.
+  int gap_pixels = 3;
+  void Check() const;
+};
+
+// Which regions touch, and whether across a roof edge (their planes meet
+// there) or a jump (depths differ by more than the jump threshold).
+std::vector<RegionAdjacency> FindAdjacency(
+    const PointGrid& grid, const JumpEdgeMap& jumps,
+    const Segmentation& segmentation, const AdjacencyOptions& options = {});
+
+}  // namespace rangebrep
+
+#endif  // RANGEBREP_SEGMENT_H_

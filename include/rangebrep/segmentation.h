@@ -1,0 +1,54 @@
+// The low-level half of the method (thesis 3.2.1-3.2.6) in one call: from a
+// PointGrid to planar regions with planes, their adjacency and the labelled
+// jump lines, keeping every intermediate map for the debug pictures.
+#ifndef RANGEBREP_SEGMENTATION_H_
+#define RANGEBREP_SEGMENTATION_H_
+
+#include <vector>
+
+#include "rangebrep/edges.h"
+#include "rangebrep/lines.h"
+#include "rangebrep/point_grid.h"
+#include "rangebrep/segment.h"
+
+namespace rangebrep {
+
+struct SegmentationOptions {
+  JumpEdgeOptions jumps;
+  // Normals and roof edges at each of these windows, coarse to fine
+  // (normals.window is replaced by each in turn).
+  std::vector<int> normal_windows = {15, 7};
+  NormalOptions normals;
+  RoofEdgeOptions roofs;
+  RegionOptions regions;
+  AdjacencyOptions adjacency;
+  HoughOptions hough;
+  JumpLabelOptions jump_labels;
+  void Check() const;
+};
+
+struct SegmentationTimings {
+  double jumps_ms = 0, normals_ms = 0, roofs_ms = 0, regions_ms = 0,
+         adjacency_ms = 0, hough_ms = 0, jump_labels_ms = 0;
+  double TotalMs() const {
+    return jumps_ms + normals_ms + roofs_ms + regions_ms + adjacency_ms +
+           hough_ms + jump_labels_ms;
+  }
+};
+
+struct SegmentationResult {
+  JumpEdgeMap jumps;
+  std::vector<SurfaceScale> scales;  // coarse to fine
+  Segmentation segmentation;
+  std::vector<RegionAdjacency> adjacency;
+  std::vector<JumpLine> jump_lines_all;  // every Hough line
+  std::vector<JumpLine> jump_lines;      // those that bound a face
+  SegmentationTimings timings;
+};
+
+SegmentationResult SegmentPointGrid(const PointGrid& grid,
+                                    const SegmentationOptions& options = {});
+
+}  // namespace rangebrep
+
+#endif  // RANGEBREP_SEGMENTATION_H_

@@ -1,0 +1,77 @@
+// rangebrep segment INPUT --labels OUT.png [--ms-seg OUT.ms-seg]: the planar
+// regions of a range image (thesis 3.2.1-3.2.6).
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "rangebrep/debug_images.h"
+#include "rangebrep/errors.h"
+#include "rangebrep/io.h"
+#include "rangebrep/point_grid.h"
+#include "rangebrep/segmentation.h"
+
+namespace rangebrep::cli {
+
+void RegisterSegment(CLI::App& app) {
+  struct Args {
+    std::string input;
+    DepthInputOptions read;
+    std::string labels;
+    std::string ms_seg;
+    std::string debug;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "segment", "Planar regions of a range image as a label image");
+  sub->add_option("INPUT", args->input,
+                  "NAME.depth.png|.pgm|.tif (camera beside it) or ABW .range")
+      ->required();
+  sub->add_option("--camera", args->read.camera_path, "camera JSON");
+  sub->add_option("--mask", args->read.mask_path, "region-of-interest mask");
+  sub->add_option("--labels", args->labels,
+                  "region labels, 16-bit PNG (0 = unlabelled)");
+  sub->add_option("--ms-seg", args->ms_seg,
+                  "SegComp machine segmentation (Sun rasterfile, regions "
+                  "from 10)");
+  sub->add_option("--debug", args->debug,
+                  "write a PNG of every intermediate map into this folder");
+  sub->callback([args] {
+    args->read.Check();
+    if (args->labels.empty() && args->ms_seg.empty() && args->debug.empty()) {
+      throw std::invalid_argument(
+          "segment: give --labels, --ms-seg or --debug");
+    }
+    const DepthInput input = ReadDepthInput(args->input, args->read);
+    const PointGrid grid = MakePointGrid(input.image, input.camera);
+    const SegmentationResult result = SegmentPointGrid(grid);
+    const Segmentation& seg = result.segmentation;
+    const int regions = static_cast<int>(seg.regions.size());
+    if (!args->ms_seg.empty() && regions > 245) {
+      throw Failure("segment: " + std::to_string(regions) +
+                    " regions do not fit an 8-bit .ms-seg (at most 245)");
+    }
+    if (regions > 65535) {
+      throw Failure("segment: too many regions for a 16-bit label image");
+    }
+    if (!args->labels.empty()) {
+      std::vector<uint16_t> pixels(seg.labels.begin(), seg.labels.end());
+      WritePng16(args->labels, seg.width, seg.height, pixels);
+    }
+    if (!args->ms_seg.empty()) {
+      std::vector<uint8_t> pixels(seg.labels.size());
+      for (size_t i = 0; i < pixels.size(); ++i) {
+        pixels[i] =
+            seg.labels[i] > 0 ? static_cast<uint8_t>(seg.labels[i] + 9) : 0;
+      }
+      WriteSunRaster(args->ms_seg, seg.width, seg.height, pixels);
+    }
+    if (!args->debug.empty()) WriteSegmentationDebug(args->debug, grid, result);
+    std::printf("%s: noise %.3g, %d regions, %zu jump lines, %.1f ms\n",
+                input.depth_path.c_str(), result.jumps.noise_sigma, regions,
+                result.jump_lines.size(), result.timings.TotalMs());
+  });
+}
+
+}  // namespace rangebrep::cli

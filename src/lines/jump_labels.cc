@@ -1,0 +1,183 @@
+// Jump edge labelling (thesis 3.2.6): each jump line bounds the one face on
+// its near side; lines that fit no face are noise (figure 3.11).
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rangebrep/lines.h"
+
+namespace rangebrep {
+namespace {
+
+void Require(bool ok, const char* field, const std::string& what) {
+  if (!ok) {
+    throw std::invalid_argument(std::string("JumpLabelOptions field '") +
+                                field + "' " + what);
+  }
+}
+
+// What lies on one side of a line at a sample.
+struct Side {
+  bool valid = false;
+  int label = 0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+};
+
+struct Sample {
+  Side near, far;
+};
+
+// The first valid pixel with a region label from probe_px to max_probe_px
+// along dir (pixels next to a jump are often unlabelled), else the first
+// valid one.
+Side Probe(const PointGrid& grid, const Segmentation& segmentation,
+           const Eigen::Vector2d& p, const Eigen::Vector2d& dir,
+           const JumpLabelOptions& options) {
+  Side first_valid;
+  for (double r = options.probe_px; r <= options.max_probe_px + 1e-9;
+       r += 1.0) {
+    const Eigen::Vector2d q = p + r * dir;
+    const long u = std::lround(q.x()), v = std::lround(q.y());
+    if (u < 0 || v < 0 || u >= grid.width || v >= grid.height) break;
+    const int i = grid.Index(static_cast<int>(u), static_cast<int>(v));
+    if (!grid.valid[i]) continue;
+    const int label = segmentation.labels[i];
+    if (label != 0) return {true, label, grid.point_cam[i]};
+    if (!first_valid.valid) first_valid = {true, 0, grid.point_cam[i]};
+  }
+  return first_valid;
+}
+
+const Region* FindRegion(const Segmentation& segmentation, int label) {
+  const auto& regions = segmentation.regions;
+  if (label >= 1 && label <= static_cast<int>(regions.size()) &&
+      regions[label - 1].label == label) {
+    return &regions[label - 1];
+  }
+  for (const Region& region : regions) {
+    if (region.label == label) return &region;
+  }
+  return nullptr;
+}
+
+bool OnPlane(const PointGrid& grid, const Region& region,
+             const Eigen::Vector3d& point, const JumpLabelOptions& options) {
+  const double tolerance =
+      options.fit_rms_factor * region.rms_residual +
+      options.fit_footprints * grid.camera.Footprint(point.z());
+  return std::abs(region.plane.SignedDistance(point)) <= tolerance;
+}
+
+// Labels one line; false if it bounds no face.
+bool Label(const PointGrid& grid, const Segmentation& segmentation,
+           const JumpLabelOptions& options, std::vector<Sample>* samples,
+           JumpLine* line) {
+  Eigen::Vector2d normal(line->line_uv.x(), line->line_uv.y());
+  if (!(normal.norm() > 0.0)) return false;
+  normal.normalize();
+  const Eigen::Vector2d span = line->end_uv - line->start_uv;
+  const double length = span.norm();
+  const int n =
+      std::max(1, static_cast<int>(std::lround(length / options.step_px)));
+  samples->clear();
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector2d p = line->start_uv + ((k + 0.5) / n) * span;
+    Sample sample;
+    Side plus = Probe(grid, segmentation, p, normal, options);
+    Side minus = Probe(grid, segmentation, p, -normal, options);
+    // The near side is the occluding face; a side with no measurement is
+    // the background behind it.
+    if (plus.valid && (!minus.valid || plus.point.z() < minus.point.z())) {
+      std::swap(plus, minus);
+    }
+    sample.near = minus;
+    sample.far = plus;
+    samples->push_back(sample);
+  }
+  // The face on the near side at most samples.
+  std::vector<std::pair<int, int>> counts;  // (label, samples)
+  for (const Sample& s : *samples) {
+    if (!s.near.valid || s.near.label == 0) continue;
+    auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) {
+      return c.first == s.near.label;
+    });
+    if (it == counts.end()) {
+      counts.emplace_back(s.near.label, 1);
+    } else {
+      ++it->second;
+    }
+  }
+  if (counts.empty()) return false;
+  std::sort(counts.begin(), counts.end(), [](const auto& x, const auto& y) {
+    return x.second != y.second ? x.second > y.second : x.first < y.first;
+  });
+  const int label = counts.front().first;
+  const Region* region = FindRegion(segmentation, label);
+  if (region == nullptr) return false;
+  int support = 0;
+  for (const Sample& s : *samples) {
+    if (!s.near.valid || s.near.label != label) continue;
+    if (!OnPlane(grid, *region, s.near.point, options)) continue;
+    // Both sides on one plane: no depth jump here.
+    if (s.far.valid && OnPlane(grid, *region, s.far.point, options)) continue;
+    ++support;
+  }
+  line->face_support = static_cast<double>(support) / n;
+  if (line->face_support < options.min_support) return false;
+  line->face_label = label;
+  return true;
+}
+
+}  // namespace
+
+void JumpLabelOptions::Check() const {
+  Require(std::isfinite(step_px) && step_px > 0.0, "step_px",
+          "must be positive");
+  Require(std::isfinite(probe_px) && probe_px > 0.0, "probe_px",
+          "must be positive");
+  Require(std::isfinite(max_probe_px) && max_probe_px >= probe_px,
+          "max_probe_px", "must be >= probe_px");
+  Require(std::isfinite(fit_rms_factor) && fit_rms_factor >= 0.0,
+          "fit_rms_factor", "must be >= 0");
+  Require(std::isfinite(fit_footprints) && fit_footprints >= 0.0,
+          "fit_footprints", "must be >= 0");
+  Require(std::isfinite(min_support) && min_support > 0.0 && min_support <= 1.0,
+          "min_support", "must be in (0, 1]");
+}
+
+std::vector<JumpLine> LabelJumpLines(const PointGrid& grid,
+                                     const Segmentation& segmentation,
+                                     std::vector<JumpLine> lines,
+                                     const JumpLabelOptions& options) {
+  options.Check();
+  const size_t pixels = static_cast<size_t>(std::max(0, grid.width)) *
+                        static_cast<size_t>(std::max(0, grid.height));
+  if (grid.point_cam.size() != pixels || grid.valid.size() != pixels) {
+    throw std::invalid_argument("PointGrid arrays do not match its size " +
+                                std::to_string(grid.width) + "x" +
+                                std::to_string(grid.height));
+  }
+  if (segmentation.width != grid.width || segmentation.height != grid.height ||
+      segmentation.labels.size() != pixels) {
+    throw std::invalid_argument(
+        "Segmentation size " + std::to_string(segmentation.width) + "x" +
+        std::to_string(segmentation.height) + " differs from the PointGrid's " +
+        std::to_string(grid.width) + "x" + std::to_string(grid.height));
+  }
+  std::vector<Sample> samples;
+  std::vector<JumpLine> kept;
+  kept.reserve(lines.size());
+  for (JumpLine& line : lines) {
+    line.face_label = 0;
+    line.face_support = 0.0;
+    if (Label(grid, segmentation, options, &samples, &line)) {
+      kept.push_back(std::move(line));
+    }
+  }
+  return kept;
+}
+
+}  // namespace rangebrep

@@ -1,0 +1,75 @@
+#include "rangebrep/segmentation.h"
+
+#include <chrono>
+#include <stdexcept>
+#include <utility>
+
+namespace rangebrep {
+namespace {
+
+class Stopwatch {
+ public:
+  double LapMs() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms =
+        std::chrono::duration<double, std::milli>(now - start_).count();
+    start_ = now;
+    return ms;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ =
+      std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+void SegmentationOptions::Check() const {
+  jumps.Check();
+  if (normal_windows.empty()) {
+    throw std::invalid_argument("segmentation: no normal window given");
+  }
+  for (int window : normal_windows) {
+    NormalOptions o = normals;
+    o.window = window;
+    o.Check();
+  }
+  roofs.Check();
+  regions.Check();
+  adjacency.Check();
+  hough.Check();
+  jump_labels.Check();
+}
+
+SegmentationResult SegmentPointGrid(const PointGrid& grid,
+                                    const SegmentationOptions& options) {
+  options.Check();
+  SegmentationResult r;
+  Stopwatch clock;
+  r.jumps = DetectJumpEdges(grid, options.jumps);
+  r.timings.jumps_ms = clock.LapMs();
+  std::vector<NormalMap> normals =
+      EstimateNormals(grid, r.jumps, options.normals, options.normal_windows);
+  r.timings.normals_ms = clock.LapMs();
+  for (size_t k = 0; k < normals.size(); ++k) {
+    SurfaceScale scale;
+    scale.window = options.normal_windows[k];
+    scale.normals = std::move(normals[k]);
+    scale.roofs =
+        DetectRoofEdges(scale.normals, r.jumps, scale.window, options.roofs);
+    r.scales.push_back(std::move(scale));
+  }
+  r.timings.roofs_ms = clock.LapMs();
+  r.segmentation = SegmentRegions(grid, r.jumps, r.scales, options.regions);
+  r.timings.regions_ms = clock.LapMs();
+  r.adjacency = FindAdjacency(grid, r.jumps, r.segmentation, options.adjacency);
+  r.timings.adjacency_ms = clock.LapMs();
+  r.jump_lines_all = DetectJumpLines(r.jumps, options.hough);
+  r.timings.hough_ms = clock.LapMs();
+  r.jump_lines = LabelJumpLines(grid, r.segmentation, r.jump_lines_all,
+                                options.jump_labels);
+  r.timings.jump_labels_ms = clock.LapMs();
+  return r;
+}
+
+}  // namespace rangebrep

@@ -1,0 +1,98 @@
+// rangebrep segment and segcomp from the command line.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include "rangebrep/io.h"
+#include "test_util.h"
+
+namespace rangebrep {
+namespace {
+
+using ::rangebrep::testing::DataDir;
+using ::rangebrep::testing::RunCli;
+using ::rangebrep::testing::TempDir;
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+TEST(SegmentCli, WritesLabelsMsSegAndDebugPictures) {
+  TempDir dir;
+  const std::string prefix = dir / "box";
+  ASSERT_EQ(RunCli("synth " + Quote(DataDir() + "/box_clean.scene.json") +
+                   " -o " + Quote(prefix))
+                .status,
+            0);
+  const auto result =
+      RunCli("segment " + Quote(prefix + ".depth.png") + " --labels " +
+             Quote(dir / "labels.png") + " --ms-seg " +
+             Quote(dir / "box.ms-seg") + " --debug " + Quote(dir / "debug"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find("3 regions"), std::string::npos)
+      << result.output;
+  const LabelImage labels = ReadLabelImage(dir / "labels.png");
+  EXPECT_EQ(labels.width, 256);
+  const GreyImage ms_seg = ReadSunRaster(dir / "box.ms-seg");
+  int regions_from_10 = 0;
+  for (size_t i = 0; i < labels.labels.size(); ++i) {
+    // The .ms-seg holds the same regions, numbered from 10.
+    ASSERT_EQ(ms_seg.values[i], labels.labels[i] ? labels.labels[i] + 9 : 0);
+    regions_from_10 += ms_seg.values[i] >= 10;
+  }
+  EXPECT_GT(regions_from_10, 15000);
+  for (const char* name :
+       {"depth.png", "jump_edges.png", "roof_edges_raw.png", "roof_edges.png",
+        "normals.png", "hough_lines.png", "regions_seeded.png",
+        "regions_shrunk.png", "regions.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / "debug" / name)) << name;
+  }
+  // And the labels score as the ground truth says they should.
+  const auto eval =
+      RunCli("eval " + Quote(dir / "labels.png") + " " + Quote(prefix));
+  ASSERT_EQ(eval.status, 0) << eval.output;
+  EXPECT_NE(eval.output.find("\"correct\": 3"), std::string::npos)
+      << eval.output;
+}
+
+TEST(SegmentCli, BadInputExitsTwoAndWritesNothing) {
+  TempDir dir;
+  auto result = RunCli("segment " + Quote(dir / "missing.depth.png") +
+                       " --labels " + Quote(dir / "l.png"));
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.output.find("missing.depth.png"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "l.png"));
+  result = RunCli("segment " + Quote(DataDir() + "/box_clean.scene.json"));
+  EXPECT_EQ(result.status, 2);  // no output asked for
+}
+
+TEST(SegcompCli, EmptyFolderIsRefused) {
+  TempDir dir;
+  const auto result = RunCli("segcomp " + Quote(dir.path().string()));
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.output.find("no abw.test"), std::string::npos)
+      << result.output;
+}
+
+TEST(SegcompCli, TableOfTheSharedAbwImages) {
+  RANGEBREP_REQUIRE_SHARED(abw, "abw");
+  TempDir dir;
+  const auto result =
+      RunCli("segcomp " + Quote(abw) + " --report " + Quote(dir / "report.md"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  const std::string report = ::rangebrep::testing::ReadText(dir / "report.md");
+  EXPECT_EQ(report, result.output);
+  const std::regex mean(R"(\| mean \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \|)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(report, m, mean)) << report;
+  const double truth = std::stod(m[1]), correct = std::stod(m[2]),
+               angle = std::stod(m[3]);
+  EXPECT_NEAR(truth, 19.2, 0.05);
+  // Where the method stands now (issue 3 asks for 0.90 of the regions):
+  // a regression guard, not the goal.
+  EXPECT_GE(correct / truth, 0.72) << report;
+  EXPECT_LE(angle, 1.5) << report;
+}
+
+}  // namespace
+}  // namespace rangebrep

@@ -1,0 +1,208 @@
+// Regions, plane fits and adjacency on point grids made by hand.
+#include "rangebrep/segment.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <set>
+
+#include "segment/plane_fit.h"
+
+namespace rangebrep {
+namespace {
+
+using segment_internal::PointMoments;
+
+Camera Ortho(int w, int h) {
+  Camera c;
+  c.width = w;
+  c.height = h;
+  c.cx = (w - 1) / 2.0;
+  c.cy = (h - 1) / 2.0;
+  c.pixel_size = 1.0;
+  c.depth_scale = 0.01;
+  return c;
+}
+
+PointGrid Grid(const Camera& camera,
+               const std::function<double(int, int)>& depth) {
+  PointGrid g;
+  g.camera = camera;
+  g.width = camera.width;
+  g.height = camera.height;
+  g.point_cam.resize(g.width * g.height);
+  g.valid.assign(g.width * g.height, 0);
+  for (int v = 0; v < g.height; ++v) {
+    for (int u = 0; u < g.width; ++u) {
+      const double z = depth(u, v);
+      if (!std::isfinite(z)) continue;
+      g.point_cam[g.Index(u, v)] = camera.Backproject({u, v}, z);
+      g.valid[g.Index(u, v)] = 1;
+    }
+  }
+  return g;
+}
+
+Segmentation Segment(const PointGrid& g, std::vector<int> windows = {9, 5},
+                     const RegionOptions& options = {}) {
+  const JumpEdgeMap jumps = DetectJumpEdges(g);
+  std::vector<SurfaceScale> scales;
+  for (int window : windows) {
+    SurfaceScale scale;
+    scale.window = window;
+    NormalOptions options;
+    options.window = window;
+    scale.normals = EstimateNormals(g, jumps, options);
+    scale.roofs = DetectRoofEdges(scale.normals, jumps, window);
+    scales.push_back(std::move(scale));
+  }
+  return SegmentRegions(g, jumps, scales, options);
+}
+
+double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) *
+         180.0 / M_PI;
+}
+
+TEST(PointMoments, MergeAndDistancesAgreeWithDirectSums) {
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 50; ++i) {
+    points.emplace_back(i % 7, i / 7, 100.0 + 0.25 * (i % 7) + 0.01 * (i % 3));
+  }
+  PointMoments all(points[0]), first(points[0]), second(points[30]);
+  for (int i = 0; i < 50; ++i) {
+    all.Add(points[i]);
+    (i < 30 ? first : second).Add(points[i]);
+  }
+  first.Merge(second);
+  Plane a, b;
+  double rms_a, rms_b;
+  ASSERT_TRUE(all.Fit(Ortho(8, 8), &a, &rms_a));
+  ASSERT_TRUE(first.Fit(Ortho(8, 8), &b, &rms_b));
+  EXPECT_LT(AngleDeg(a.normal_cam, b.normal_cam), 1e-9);
+  EXPECT_NEAR(rms_a, rms_b, 1e-9);
+  EXPECT_LT(a.normal_cam.z(), 0.0);  // faces the orthographic sensor
+  double sum = 0.0;
+  for (const auto& p : points) sum += std::pow(a.SignedDistance(p), 2);
+  EXPECT_NEAR(all.MeanSquaredDistance(a), sum / 50, 1e-9);
+  EXPECT_NEAR(all.MeanSquaredDistance(a), rms_a * rms_a, 1e-9);
+}
+
+TEST(Regions, TentGivesTwoExactPlanesCoveringEveryPixel) {
+  // Z = 100 + |u - 30| * 0.8 over 60 x 40 pixels: two faces, crease at 30.
+  const PointGrid g = Grid(Ortho(60, 40), [](int u, int) {
+    return 100.0 + 0.8 * std::abs(u - 30.0);
+  });
+  const Segmentation seg = Segment(g);
+  ASSERT_EQ(seg.regions.size(), 2u);
+  const Eigen::Vector3d left(-0.8, 0, -1), right(0.8, 0, -1);
+  for (const Region& r : seg.regions) {
+    const bool is_left = r.centroid_cam.x() < 0;
+    EXPECT_LT(AngleDeg(r.plane.normal_cam, is_left ? left : right), 1e-6);
+    EXPECT_LT(r.rms_residual, 1e-5);  // moments in double: ~sqrt(eps)
+  }
+  for (int v = 0; v < 40; ++v) {
+    for (int u = 0; u < 60; ++u) {
+      const int label = seg.labels[v * 60 + u];
+      ASSERT_GT(label, 0) << u << "," << v;
+      if (u == 30) continue;  // on both planes
+      const bool is_left = seg.regions[label - 1].centroid_cam.x() < 0;
+      EXPECT_EQ(is_left, u < 30) << u << "," << v;
+    }
+  }
+}
+
+TEST(Regions, NarrowFaceIsFoundAtTheFineScale) {
+  // A face 6 pixels wide in front of a plane (which it cuts in two): too
+  // narrow for the 15-pixel window, found by the 5-pixel one.
+  const PointGrid g = Grid(Ortho(60, 40), [](int u, int) {
+    return u >= 28 && u < 34 ? 100.0 : 200.0 + 0.3 * u;
+  });
+  RegionOptions no_leftovers;
+  no_leftovers.leftover_rms_sigmas = 0.0;
+  const Segmentation only_coarse = Segment(g, {15}, no_leftovers);
+  const Segmentation both = Segment(g, {15, 5}, no_leftovers);
+  EXPECT_EQ(only_coarse.regions.size(), 2u);
+  EXPECT_EQ(only_coarse.labels[20 * 60 + 30], 0);
+  ASSERT_EQ(both.regions.size(), 3u);
+  const int narrow = both.labels[20 * 60 + 30];
+  ASSERT_GT(narrow, 0);
+  EXPECT_EQ(both.regions[narrow - 1].pixel_count, 6 * 40);
+}
+
+TEST(Regions, LeftoversThatOnePlaneFitsBecomeARegion) {
+  // The same narrow face, with only the coarse scale: no seed, but the
+  // leftover pixels lie on one plane.
+  const PointGrid g = Grid(Ortho(60, 40), [](int u, int) {
+    return u >= 28 && u < 34 ? 100.0 : 200.0 + 0.3 * u;
+  });
+  const Segmentation seg = Segment(g, {15});
+  ASSERT_EQ(seg.regions.size(), 3u);
+  const int narrow = seg.labels[20 * 60 + 30];
+  ASSERT_GT(narrow, 0);
+  EXPECT_EQ(seg.regions[narrow - 1].pixel_count, 6 * 40);
+  EXPECT_NEAR(seg.regions[narrow - 1].plane.d, 100.0, 1e-6);
+}
+
+TEST(Regions, OnePlaneCutByNoDataBecomesOneRegionPerPiece) {
+  // A plane with a no-data column through it: two pieces, not adjacent.
+  const PointGrid g = Grid(Ortho(60, 30), [](int u, int v) {
+    return u >= 29 && u <= 31 ? NAN : 300.0 + 0.2 * u - 0.1 * v;
+  });
+  const Segmentation seg = Segment(g);
+  EXPECT_EQ(seg.regions.size(), 2u);
+}
+
+TEST(Regions, SmallRegionsAreDropped) {
+  RegionOptions options;
+  options.min_region_pixels = 1000;  // more than the narrow face has
+  const PointGrid g = Grid(Ortho(60, 40), [](int u, int) {
+    return u >= 28 && u < 34 ? 100.0 : 200.0 + 0.3 * u;
+  });
+  const JumpEdgeMap jumps = DetectJumpEdges(g);
+  SurfaceScale scale;
+  scale.window = 5;
+  NormalOptions normal_options;
+  normal_options.window = 5;
+  scale.normals = EstimateNormals(g, jumps, normal_options);
+  scale.roofs = DetectRoofEdges(scale.normals, jumps, 5);
+  const Segmentation seg = SegmentRegions(g, jumps, {scale}, options);
+  ASSERT_EQ(seg.regions.size(), 2u);  // the far plane's two sides
+  EXPECT_EQ(seg.labels[20 * 60 + 30], 0);
+}
+
+TEST(Adjacency, RoofAndJumpBordersAreTold) {
+  // Tent faces meet at a roof; a far plane beyond column 50 is behind a jump.
+  const PointGrid g = Grid(Ortho(70, 30), [](int u, int) {
+    return u >= 50 ? 400.0 : 100.0 + 0.8 * std::abs(u - 25.0);
+  });
+  const Segmentation seg = Segment(g);
+  ASSERT_EQ(seg.regions.size(), 3u);
+  const std::vector<RegionAdjacency> adjacency =
+      FindAdjacency(g, DetectJumpEdges(g), seg);
+  const int a = seg.labels[15 * 70 + 5], b = seg.labels[15 * 70 + 40],
+            c = seg.labels[15 * 70 + 60];
+  std::set<std::pair<int, int>> roofs, jumps;
+  for (const RegionAdjacency& adj : adjacency) {
+    (adj.kind == BorderKind::kRoof ? roofs : jumps)
+        .insert({adj.label_a, adj.label_b});
+    if (adj.kind == BorderKind::kRoof) EXPECT_GE(adj.border_pixels, 30);
+  }
+  EXPECT_EQ(roofs,
+            (std::set<std::pair<int, int>>{{std::min(a, b), std::max(a, b)}}));
+  EXPECT_EQ(jumps,
+            (std::set<std::pair<int, int>>{{std::min(b, c), std::max(b, c)}}));
+}
+
+TEST(RegionOptions, CheckRefusesNonsense) {
+  RegionOptions options;
+  options.merge_rms_factor = 0.5;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+  options = RegionOptions();
+  options.angle_deg = 95;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rangebrep
