@@ -32,8 +32,10 @@ void BM_RenderTiles(benchmark::State& state) {
   std::vector<RenderFace> faces;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
-      const double x0 = -half + 2 * half * i / n, x1 = -half + 2 * half * (i + 1) / n;
-      const double y0 = -half + 2 * half * j / n, y1 = -half + 2 * half * (j + 1) / n;
+      const double x0 = -half + 2 * half * i / n,
+                   x1 = -half + 2 * half * (i + 1) / n;
+      const double y0 = -half + 2 * half * j / n,
+                   y1 = -half + 2 * half * (j + 1) / n;
       faces.push_back({{{{x0, y0, z}, {x0, y1, z}, {x1, y1, z}, {x1, y0, z}}}});
     }
   }
@@ -43,7 +45,11 @@ void BM_RenderTiles(benchmark::State& state) {
   }
   state.counters["faces"] = static_cast<double>(faces.size());
 }
-BENCHMARK(BM_RenderTiles)->Arg(1)->Arg(4)->Arg(16)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderTiles)
+    ->Arg(1)
+    ->Arg(4)
+    ->Arg(16)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace rangebrep

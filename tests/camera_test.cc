@@ -78,8 +78,8 @@ TEST(Camera, ViewingPlaneHoldsEveryPointOfTheImageLine) {
   const Eigen::Vector3d line(1.0, -2.0, 30.0);
   for (const Camera& c : {Ortho(), Pinhole()}) {
     const Eigen::Vector4d plane = c.ViewingPlane(line);
-    for (const Eigen::Vector2d uv : {Eigen::Vector2d(10, 20),
-                                     Eigen::Vector2d(50, 40)}) {
+    for (const Eigen::Vector2d uv :
+         {Eigen::Vector2d(10, 20), Eigen::Vector2d(50, 40)}) {
       for (double depth : {1.0, 100.0, 1000.0}) {
         const Eigen::Vector3d p = c.Backproject(uv, depth);
         EXPECT_NEAR(plane.head<3>().dot(p) + plane.w(), 0.0,

@@ -107,7 +107,8 @@ TEST(Render, PinholeTiltedPlaneDepthIsExactAlongEachRay) {
     for (int u = 0; u < c.width; u += 5) {
       const int i = v * c.width + u;
       ASSERT_EQ(r.face[i], 0);
-      const Eigen::Vector3d p = c.Backproject({double(u), double(v)}, r.depth[i]);
+      const Eigen::Vector3d p =
+          c.Backproject({double(u), double(v)}, r.depth[i]);
       EXPECT_NEAR(p.z(), z(p.x()), 1e-9);
     }
   }
@@ -120,7 +121,8 @@ TEST(Render, PartlyBehindThePinholeIsClipped) {
   c.cx = c.cy = 4.0;
   c.fx = c.fy = 4.0;
   // A floor Y = 10 under the camera reaching from behind it to Z = 100.
-  RenderFace floor{{{{-50, 10, -20}, {50, 10, -20}, {50, 10, 100}, {-50, 10, 100}}}};
+  RenderFace floor{
+      {{{-50, 10, -20}, {50, 10, -20}, {50, 10, 100}, {-50, 10, 100}}}};
   RenderOptions both;
   both.front_faces_only = false;
   const RenderResult r = RenderFaces({floor}, c, both);
@@ -132,7 +134,8 @@ TEST(Render, PartlyBehindThePinholeIsClipped) {
 }
 
 TEST(Render, NewellNormalIsTwiceTheArea) {
-  const std::vector<Eigen::Vector3d> square{{0, 0, 0}, {2, 0, 0}, {2, 3, 0}, {0, 3, 0}};
+  const std::vector<Eigen::Vector3d> square{
+      {0, 0, 0}, {2, 0, 0}, {2, 3, 0}, {0, 3, 0}};
   EXPECT_EQ(NewellNormal(square), Eigen::Vector3d(0, 0, 12));
 }
 

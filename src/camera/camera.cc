@@ -31,8 +31,10 @@ const char* CameraModelName(CameraModel model) {
 }
 
 void Camera::Check() const {
-  if (width <= 0) throw std::invalid_argument("camera field 'width' must be positive");
-  if (height <= 0) throw std::invalid_argument("camera field 'height' must be positive");
+  if (width <= 0)
+    throw std::invalid_argument("camera field 'width' must be positive");
+  if (height <= 0)
+    throw std::invalid_argument("camera field 'height' must be positive");
   RequireFinite("cx", cx);
   RequireFinite("cy", cy);
   if (IsPinhole()) {

@@ -138,8 +138,9 @@ RenderResult RenderFaces(const std::vector<RenderFace>& faces,
       for (size_t k = 0; k + 1 < crossings.size(); k += 2) {
         const int u_begin =
             std::max(0, static_cast<int>(std::floor(crossings[k])) + 1);
-        const int u_end = std::min(
-            camera.width - 1, static_cast<int>(std::ceil(crossings[k + 1])) - 1);
+        const int u_end =
+            std::min(camera.width - 1,
+                     static_cast<int>(std::ceil(crossings[k + 1])) - 1);
         for (int u = u_begin - 1; u <= u_end; ++u) {
           // Exact form of crossings[k] <= u < crossings[k + 1].
           if (u < 0 || !(crossings[k] <= u && u < crossings[k + 1])) continue;
