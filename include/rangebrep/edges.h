@@ -85,7 +85,7 @@ struct RoofEdgeOptions {
   // Compare normals this many pixels apart on either side (0 = half the
   // normal window, so the two windows do not overlap).
   int radius = 0;
-  double angle_deg = 12.0;  // roof edge where the largest angle exceeds this
+  double angle_deg = 14.0;  // roof edge where the largest angle exceeds this
   // Roof pixels within this many pixels of a jump pixel are removed (thesis
   // figure 3.7).
   int jump_clearance = 1;

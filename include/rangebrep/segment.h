@@ -49,7 +49,7 @@ struct RegionOptions {
   int fill_passes = 0;
   // Connected pixels no scale could seed become a region when one plane
   // fits them with an rms below this many noise sigmas (0: never).
-  double leftover_rms_sigmas = 2.0;
+  double leftover_rms_sigmas = 3.0;
   void Check() const;
 };
 

@@ -173,59 +173,60 @@ double RayDistance(const PointGrid& grid, const Plane& plane, int i) {
   return std::abs(plane.SignedDistance(p)) / cosine;
 }
 
-// Unlabelled valid pixels join the neighbouring region whose plane is the
-// nearest along their ray, if within its tolerance; ring by ring, each ring
-// decided before any of it is applied, so the order of pixels is irrelevant.
-void GrowByPlaneDistance(const PointGrid& grid,
-                         const std::vector<RegionFit>& fits,
-                         const std::vector<double>& tolerance, int max_passes,
-                         std::vector<int>& labels) {
+// Seeded region growing (Adams and Bischof 1994) by distance to the
+// planes: from the seed pixels, every valid pixel next to a region is queued
+// with its distance along the ray to that region's plane, relative to the
+// region's tolerance, and pixels are taken nearest first. So where two
+// regions meet each pixel goes to the plane it lies on, whichever seed is
+// nearer in the image, and no pixel joins a plane farther than tolerated.
+std::vector<int> SeededGrowth(const PointGrid& grid,
+                              const std::vector<RegionFit>& fits,
+                              const std::vector<double>& tolerance,
+                              const std::vector<int>& seeds) {
   const int w = grid.width, h = grid.height;
-  std::vector<int> frontier, next_frontier;
-  std::vector<uint8_t> queued(labels.size(), 0);
-  auto push_neighbours = [&](int p, std::vector<int>& out) {
+  constexpr int kBuckets = 64;
+  struct Entry {
+    int pixel;
+    int label;
+  };
+  std::vector<std::vector<Entry>> buckets(kBuckets);
+  std::vector<int> labels = seeds;
+  int lowest = kBuckets;
+  auto offer = [&](int p) {
     const int u = p % w, v = p / w;
-    const int neighbours[4] = {u > 0 ? p - 1 : -1, u + 1 < w ? p + 1 : -1,
-                               v > 0 ? p - w : -1, v + 1 < h ? p + w : -1};
-    for (int q : neighbours) {
-      if (q >= 0 && labels[q] == 0 && grid.valid[q] && !queued[q]) {
-        queued[q] = 1;
-        out.push_back(q);
-      }
+    const int l = labels[p];
+    if (l <= 0 || !fits[l - 1].ok) return;
+    for (int q : {u > 0 ? p - 1 : -1, u + 1 < w ? p + 1 : -1,
+                  v > 0 ? p - w : -1, v + 1 < h ? p + w : -1}) {
+      if (q < 0 || labels[q] != 0 || !grid.valid[q]) continue;
+      const double relative =
+          RayDistance(grid, fits[l - 1].plane, q) / tolerance[l - 1];
+      if (!(relative <= 1.0)) continue;
+      const int key =
+          std::min(kBuckets - 1, static_cast<int>(relative * kBuckets));
+      buckets[key].push_back({q, l});
+      lowest = std::min(lowest, key);
     }
   };
-  for (size_t p = 0; p < labels.size(); ++p) {
-    if (labels[p] > 0) push_neighbours(static_cast<int>(p), frontier);
-  }
-  std::vector<std::pair<int, int>> decided;
-  for (int pass = 0; pass < max_passes && !frontier.empty(); ++pass) {
-    decided.clear();
-    for (int q : frontier) {
-      queued[q] = 0;
-      const int u = q % w, v = q / w;
-      const int neighbours[4] = {u > 0 ? q - 1 : -1, u + 1 < w ? q + 1 : -1,
-                                 v > 0 ? q - w : -1, v + 1 < h ? q + w : -1};
-      int best = 0;
-      double best_distance = 0.0;
-      for (int r : neighbours) {
-        if (r < 0 || labels[r] <= 0) continue;
-        const int l = labels[r];
-        if (!fits[l - 1].ok) continue;
-        const double distance = RayDistance(grid, fits[l - 1].plane, q);
-        if (distance > tolerance[l - 1]) continue;
-        if (best == 0 || distance < best_distance ||
-            (distance == best_distance && l < best)) {
-          best = l;
-          best_distance = distance;
-        }
-      }
-      if (best > 0) decided.emplace_back(q, best);
+  for (int p = 0; p < w * h; ++p) offer(p);
+  while (lowest < kBuckets) {
+    std::vector<Entry>& bucket = buckets[lowest];
+    if (bucket.empty()) {
+      ++lowest;
+      continue;
     }
-    next_frontier.clear();
-    for (const auto& [q, l] : decided) labels[q] = l;
-    for (const auto& [q, l] : decided) push_neighbours(q, next_frontier);
-    frontier.swap(next_frontier);
+    // Take the bucket whole (FIFO), then look again from the lowest.
+    std::vector<Entry> taking;
+    taking.swap(bucket);
+    const int level = lowest;
+    for (const Entry& e : taking) {
+      if (labels[e.pixel] != 0) continue;
+      labels[e.pixel] = e.label;
+      offer(e.pixel);
+    }
+    if (lowest == level && buckets[level].empty()) ++lowest;
   }
+  return labels;
 }
 
 // How well one plane fits two point sets: the larger, over the two, of the
@@ -425,29 +426,20 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
     return t;
   };
 
-  // Coarse to fine: each scale seeds regions where the coarser ones left
-  // pixels unlabelled (narrow faces have no normal at a coarse scale), fits
-  // their planes and grows every region by plane distance.
-  std::vector<int> labels(n, 0);
+  // Coarse to fine: each scale seeds regions where the regions so far,
+  // grown, leave pixels uncovered (narrow faces have no normal at a coarse
+  // scale); each plane is fitted to its seed pixels.
+  std::vector<int> seeds(n, 0);  // the seed pixels of every region
+  std::vector<int> grown(n, 0);
   std::vector<RegionFit> fits;
-  seg.labels_shrunk.assign(n, 0);
   int last_label = 0;
   std::vector<uint8_t> candidate(n);
-  for (const SurfaceScale& scale : scales) {
-    for (int i = 0; i < n; ++i) {
-      candidate[i] = grid.valid[i] && labels[i] == 0 &&
-                     scale.normals.has_normal[i] && !jumps.is_jump[i] &&
-                     !scale.roofs.is_roof[i];
-    }
-    const int first_label = last_label + 1;
-    std::vector<int> seeded = labels;
-    last_label = GrowSeeds(grid, scale.normals, candidate, cos_angle,
-                           std::max(3, min_pixels / 2), last_label, seeded);
+  auto add_seeds = [&](const std::vector<int>& labels, int first_label) {
     // Fit each new plane to its seed region, shrunk away from its boundary
     // where normals and depths are least reliable (small regions whole).
     std::vector<int> core(n, 0);
     for (int i = 0; i < n; ++i) {
-      if (seeded[i] >= first_label) core[i] = seeded[i];
+      if (labels[i] >= first_label) core[i] = labels[i];
     }
     for (int pass = 0; pass < options.shrink_passes; ++pass) {
       core = Shrink(core, w, h);
@@ -455,15 +447,26 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
     std::vector<int> core_count(last_label + 1, 0);
     for (int l : core) ++core_count[l];
     for (int i = 0; i < n; ++i) {
-      const int l = seeded[i];
+      const int l = labels[i];
       if (l >= first_label && core_count[l] < 3) core[i] = l;
-      if (core[i] > 0) seg.labels_shrunk[i] = core[i];
+      if (core[i] > 0) seeds[i] = core[i];
     }
     FitRegions(grid, core, first_label, last_label, options.refit_sigmas,
                jumps.noise_sigma, fits);
+    grown = SeededGrowth(grid, fits, tolerances(fits), seeds);
+  };
+  for (const SurfaceScale& scale : scales) {
+    for (int i = 0; i < n; ++i) {
+      candidate[i] = grid.valid[i] && grown[i] == 0 &&
+                     scale.normals.has_normal[i] && !jumps.is_jump[i] &&
+                     !scale.roofs.is_roof[i];
+    }
+    const int first_label = last_label + 1;
+    std::vector<int> seeded = grown;
+    last_label = GrowSeeds(grid, scale.normals, candidate, cos_angle,
+                           std::max(3, min_pixels / 2), last_label, seeded);
     if (&scale == &scales.front()) seg.labels_before_shrink = seeded;
-    labels = std::move(seeded);
-    GrowByPlaneDistance(grid, fits, tolerances(fits), w + h, labels);
+    add_seeds(seeded, first_label);
   }
   // Last, what no scale could seed (faces whose normals are all noise, e.g.
   // scanner column artefacts): connected leftovers that one plane fits
@@ -474,7 +477,7 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
     const int first_label = last_label + 1;
     for (int start = 0; options.leftover_rms_sigmas > 0.0 && start < n;
          ++start) {
-      if (!grid.valid[start] || jumps.is_jump[start] || labels[start] != 0 ||
+      if (!grid.valid[start] || jumps.is_jump[start] || grown[start] != 0 ||
           leftover[start] != 0) {
         continue;
       }
@@ -485,7 +488,7 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
         const int u = p % w, v = p / w;
         for (int q : {u > 0 ? p - 1 : -1, u + 1 < w ? p + 1 : -1,
                       v > 0 ? p - w : -1, v + 1 < h ? p + w : -1}) {
-          if (q < 0 || !grid.valid[q] || jumps.is_jump[q] || labels[q] != 0 ||
+          if (q < 0 || !grid.valid[q] || jumps.is_jump[q] || grown[q] != 0 ||
               leftover[q] != 0) {
             continue;
           }
@@ -503,30 +506,32 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
       ++last_label;
       for (int p : queue) leftover[p] = last_label;
     }
-    for (int i = 0; i < n; ++i) {
-      if (leftover[i] > 0) labels[i] = leftover[i];
-    }
-    std::vector<int> core(n, 0);
-    for (int i = 0; i < n; ++i) {
-      if (leftover[i] > 0) core[i] = leftover[i];
-    }
-    FitRegions(grid, core, first_label, last_label, options.refit_sigmas,
-               jumps.noise_sigma, fits);
-    GrowByPlaneDistance(grid, fits, tolerances(fits), w + h, labels);
+    if (last_label >= first_label) add_seeds(leftover, first_label);
   }
-  const int seeds = last_label;
+  seg.labels_shrunk = seeds;
+  std::vector<int> labels = grown;
+  const int seed_count = last_label;
 
-  // Merge adjacent regions whose planes agree, best pairs first.
-  UnionFind sets(seeds + 1);
+  // Merge adjacent regions whose planes agree, best pairs first, and grow
+  // the merged regions again from their seeds.
+  UnionFind sets(seed_count + 1);
   MergeCoplanarRegions(grid, labels, jumps.noise_sigma, options, fits, sets);
-
-  // Final labels: merged, small regions dropped, numbered in scan order.
-  std::vector<int> count(seeds + 1, 0);
-  for (int& l : labels) {
+  for (int& l : seeds) {
     if (l > 0) l = sets.Find(l);
-    ++count[l];
   }
-  std::vector<int> renumber(seeds + 1, 0);
+  labels = SeededGrowth(grid, fits, tolerances(fits), seeds);
+  // Regions too small to keep give their pixels to their neighbours.
+  std::vector<int> count(seed_count + 1, 0);
+  for (int l : labels) ++count[l];
+  for (int& l : seeds) {
+    if (l > 0 && (count[l] < min_pixels || !fits[l - 1].ok)) l = 0;
+  }
+  labels = SeededGrowth(grid, fits, tolerances(fits), seeds);
+  count.assign(seed_count + 1, 0);
+  for (int l : labels) ++count[l];
+
+  // Final labels, numbered in scan order.
+  std::vector<int> renumber(seed_count + 1, 0);
   for (int i = 0; i < n; ++i) {
     const int l = labels[i];
     if (l <= 0) continue;
