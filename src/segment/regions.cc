@@ -162,21 +162,11 @@ void FitRegions(const PointGrid& grid, const std::vector<int>& labels,
   }
 }
 
-// Distance from the point to the plane along the pixel's ray: the direction
-// a range sensor's errors lie in.
-double RayDistance(const PointGrid& grid, const Plane& plane, int i) {
-  const Eigen::Vector3d& p = grid.point_cam[i];
-  const Eigen::Vector3d ray = grid.camera.IsPinhole()
-                                  ? Eigen::Vector3d(p.normalized())
-                                  : Eigen::Vector3d::UnitZ();
-  const double cosine = std::max(0.05, std::abs(plane.normal_cam.dot(ray)));
-  return std::abs(plane.SignedDistance(p)) / cosine;
-}
-
 // Seeded region growing (Adams and Bischof 1994) by distance to the
 // planes: from the seed pixels, every valid pixel next to a region is queued
-// with its distance along the ray to that region's plane, relative to the
-// region's tolerance, and pixels are taken nearest first. So where two
+// with its distance to that region's plane, relative to the region's
+// tolerance (set along the ray, where a range sensor's errors lie, at the
+// region's centroid), and pixels are taken nearest first. So where two
 // regions meet each pixel goes to the plane it lies on, whichever seed is
 // nearer in the image, and no pixel joins a plane farther than tolerated.
 std::vector<int> SeededGrowth(const PointGrid& grid,
@@ -191,6 +181,10 @@ std::vector<int> SeededGrowth(const PointGrid& grid,
   };
   std::vector<std::vector<Entry>> buckets(kBuckets);
   std::vector<int> labels = seeds;
+  std::vector<double> inverse_tolerance(tolerance.size());
+  for (size_t k = 0; k < tolerance.size(); ++k) {
+    inverse_tolerance[k] = tolerance[k] > 0.0 ? 1.0 / tolerance[k] : 0.0;
+  }
   int lowest = kBuckets;
   auto offer = [&](int p) {
     const int u = p % w, v = p / w;
@@ -200,7 +194,8 @@ std::vector<int> SeededGrowth(const PointGrid& grid,
                   v > 0 ? p - w : -1, v + 1 < h ? p + w : -1}) {
       if (q < 0 || labels[q] != 0 || !grid.valid[q]) continue;
       const double relative =
-          RayDistance(grid, fits[l - 1].plane, q) / tolerance[l - 1];
+          std::abs(fits[l - 1].plane.SignedDistance(grid.point_cam[q])) *
+          inverse_tolerance[l - 1];
       if (!(relative <= 1.0)) continue;
       const int key =
           std::min(kBuckets - 1, static_cast<int>(relative * kBuckets));
@@ -420,8 +415,9 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
                                       : Eigen::Vector3d::UnitZ();
       const double cosine =
           std::max(0.05, std::abs(f[k].plane.normal_cam.dot(ray)));
+      // Along the ray at the centroid, then as a distance from the plane.
       t[k] = options.grow_distance_sigmas *
-             std::max(f[k].rms / cosine, jumps.noise_sigma);
+             std::max(f[k].rms / cosine, jumps.noise_sigma) * cosine;
     }
     return t;
   };
@@ -516,15 +512,16 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
   // the merged regions again from their seeds.
   UnionFind sets(seed_count + 1);
   MergeCoplanarRegions(grid, labels, jumps.noise_sigma, options, fits, sets);
-  for (int& l : seeds) {
-    if (l > 0) l = sets.Find(l);
-  }
-  labels = SeededGrowth(grid, fits, tolerances(fits), seeds);
-  // Regions too small to keep give their pixels to their neighbours.
+  // Regions too small to keep, counted as merged, give their pixels to
+  // their neighbours when all grow once more from their seeds.
   std::vector<int> count(seed_count + 1, 0);
-  for (int l : labels) ++count[l];
+  for (int l : labels) {
+    if (l > 0) ++count[sets.Find(l)];
+  }
   for (int& l : seeds) {
-    if (l > 0 && (count[l] < min_pixels || !fits[l - 1].ok)) l = 0;
+    if (l <= 0) continue;
+    l = sets.Find(l);
+    if (count[l] < min_pixels || !fits[l - 1].ok) l = 0;
   }
   labels = SeededGrowth(grid, fits, tolerances(fits), seeds);
   count.assign(seed_count + 1, 0);
