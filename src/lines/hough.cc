@@ -101,6 +101,7 @@ struct Buffers {
   std::vector<float> voters;
   std::vector<int> bucket_start;
   std::vector<std::pair<float, int>> ordered;
+  std::vector<std::pair<int, int>> tried;
 };
 
 class LineFinder {
@@ -615,11 +616,24 @@ std::vector<JumpLine> DetectJumpLines(const JumpEdgeMap& jumps,
   space.Vote(jumps);
   LineFinder finder(jumps, options, &space, &buffers);
   // Rounds: a line whose peak a stronger one hid shows once that one's
-  // pixels stop voting.
+  // pixels stop voting. A cell tried before with the same votes (the same
+  // voters) would give nothing again.
+  std::vector<std::pair<int, int>>& tried = buffers.tried;  // (cell, votes)
+  tried.clear();
   for (int round = 0; round < kMaxRounds; ++round) {
     const size_t before = lines.size();
-    for (int cell : space.Candidates()) finder.Extract(cell, &lines);
+    const size_t tried_before = tried.size();
+    for (int cell : space.Candidates()) {
+      const std::pair<int, int> key(cell, space.votes(cell));
+      if (std::binary_search(tried.begin(), tried.begin() + tried_before,
+                             key)) {
+        continue;
+      }
+      tried.push_back(key);
+      finder.Extract(cell, &lines);
+    }
     if (lines.size() == before) break;
+    std::sort(tried.begin(), tried.end());
   }
   space.Release();
   return lines;
