@@ -86,6 +86,12 @@ void BM_Regions(benchmark::State& state) {
   }
 }
 
+void BM_Hough(benchmark::State& state) {
+  REQUIRE_INPUT(state, grid);
+  const JumpEdgeMap jumps = DetectJumpEdges(*grid);
+  for (auto _ : state) benchmark::DoNotOptimize(DetectJumpLines(jumps));
+}
+
 void BM_Segmentation(benchmark::State& state) {
   REQUIRE_INPUT(state, grid);
   for (auto _ : state) benchmark::DoNotOptimize(SegmentPointGrid(*grid));
@@ -96,6 +102,7 @@ BENCHMARK(BM_JumpEdges)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Normals)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RoofEdges)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Regions)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hough)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Segmentation)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
