@@ -102,11 +102,13 @@ void DrawSegment(Rgb& picture, const Eigen::Vector2d& a,
                             std::abs(b.x() - a.x()), std::abs(b.y() - a.y()))));
   for (int s = 0; s <= steps; ++s) {
     const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(s) / steps);
-    const int u = static_cast<int>(std::lround(p.x()));
-    const int v = static_cast<int>(std::lround(p.y()));
-    if (u < 0 || v < 0 || u >= picture.width || v >= picture.height) continue;
-    const int i = v * picture.width + u;
-    picture.Set(i, colour[0], colour[1], colour[2]);
+    // Two pixels wide, so a line over its own jump band stays visible.
+    for (int d = 0; d < 2; ++d) {
+      const int u = static_cast<int>(std::lround(p.x())) + d;
+      const int v = static_cast<int>(std::lround(p.y()));
+      if (u < 0 || v < 0 || u >= picture.width || v >= picture.height) continue;
+      picture.Set(v * picture.width + u, colour[0], colour[1], colour[2]);
+    }
   }
 }
 
