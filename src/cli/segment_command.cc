@@ -68,9 +68,9 @@ void RegisterSegment(CLI::App& app) {
       WriteSunRaster(args->ms_seg, seg.width, seg.height, pixels);
     }
     if (!args->debug.empty()) WriteSegmentationDebug(args->debug, grid, result);
-    std::printf("%s: noise %.3g, %d regions, %zu jump lines, %.1f ms\n",
-                input.depth_path.c_str(), result.jumps.noise_sigma, regions,
-                result.jump_lines.size(), result.timings.TotalMs());
+    std::printf("%s: %d regions, %zu jump lines (depth noise %.3g), %.1f ms\n",
+                input.depth_path.c_str(), regions, result.jump_lines.size(),
+                result.jumps.noise_sigma, result.timings.TotalMs());
   });
 }
 
