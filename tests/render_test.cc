@@ -88,6 +88,60 @@ TEST(Render, SharedEdgeGivesEachPixelToOneFace) {
   EXPECT_EQ(Count(r, 0) + Count(r, 1), Count(whole, 0));
 }
 
+// Pairs of triangles sharing an edge through pixel centres at awkward
+// angles, each rendered alone: every centre of their union is covered by
+// exactly one of them (no gap, no double cover), for both camera models.
+TEST(Render, SharedEdgesThroughPixelCentresCoverEachCentreOnce) {
+  Camera ortho = Ortho(64, 64);
+  ortho.pixel_size = 0.37;
+  Camera pinhole;
+  pinhole.model = CameraModel::kPinhole;
+  pinhole.width = pinhole.height = 64;
+  pinhole.cx = pinhole.cy = 31.5;
+  pinhole.fx = pinhole.fy = 57.3;
+  RenderOptions both;
+  both.front_faces_only = false;
+  uint64_t state = 12345;
+  auto uniform = [&state] {  // a fixed LCG: the same cases every run
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / static_cast<double>(1ULL << 53);
+  };
+  int doubles = 0, gaps = 0, covered = 0;
+  for (const Camera& camera : {ortho, pinhole}) {
+    for (int trial = 0; trial < 300; ++trial) {
+      const double depth = 50.0 + 10.0 * uniform();
+      // The shared edge runs through two pixel centres.
+      const Eigen::Vector2d p0(5 + static_cast<int>(50 * uniform()),
+                               5 + static_cast<int>(50 * uniform()));
+      const Eigen::Vector2d p1(5 + static_cast<int>(50 * uniform()),
+                               5 + static_cast<int>(50 * uniform()));
+      if (p0 == p1) continue;
+      const Eigen::Vector2d side(-(p1 - p0).y(), (p1 - p0).x());
+      const Eigen::Vector2d q0 = 0.5 * (p0 + p1) + 0.6 * side;
+      const Eigen::Vector2d q1 = 0.5 * (p0 + p1) - 0.4 * side;
+      auto point = [&](const Eigen::Vector2d& uv) {
+        return camera.Backproject(uv, depth + 0.05 * uv.x());
+      };
+      const RenderFace a{{{point(p0), point(p1), point(q0)}}};
+      const RenderFace b{{{point(p1), point(p0), point(q1)}}};
+      const RenderResult ra = RenderFaces({a}, camera, both);
+      const RenderResult rb = RenderFaces({b}, camera, both);
+      // The union, as one quadrilateral.
+      const RenderFace quad{{{point(p0), point(q1), point(p1), point(q0)}}};
+      const RenderResult rq = RenderFaces({quad}, camera, both);
+      for (size_t i = 0; i < ra.face.size(); ++i) {
+        const int count = (ra.face[i] >= 0) + (rb.face[i] >= 0);
+        doubles += count == 2;
+        covered += count > 0;
+        gaps += count == 0 && rq.face[i] >= 0;
+      }
+    }
+  }
+  EXPECT_GT(covered, 10000);
+  EXPECT_EQ(doubles, 0);
+  EXPECT_EQ(gaps, 0);
+}
+
 TEST(Render, PinholeTiltedPlaneDepthIsExactAlongEachRay) {
   Camera c;
   c.model = CameraModel::kPinhole;

@@ -23,7 +23,14 @@ Loop3 Clip(const Loop3& loop, const Eigen::Vector4d& plane) {
     const Eigen::Vector3d& b = loop[(i + 1) % n];
     const double sa = side(a), sb = side(b);
     if (sa >= 0) out.push_back(a);
-    if ((sa >= 0) != (sb >= 0)) out.push_back(a + sa / (sa - sb) * (b - a));
+    if ((sa >= 0) != (sb >= 0)) {
+      // From the lexicographically smaller end, so two faces sharing the
+      // edge (running it opposite ways) get the very same point.
+      const bool a_first = std::lexicographical_compare(a.data(), a.data() + 3,
+                                                        b.data(), b.data() + 3);
+      out.push_back(a_first ? Eigen::Vector3d(a + sa / (sa - sb) * (b - a))
+                            : Eigen::Vector3d(b + sb / (sb - sa) * (a - b)));
+    }
   }
   return out;
 }
@@ -128,11 +135,16 @@ RenderResult RenderFaces(const std::vector<RenderFace>& faces,
       // Even-odd scanline: pixel u is inside when an odd number of edges
       // cross the row to its right (the half-open rule of PNPOLY, so a pixel
       // centre on an edge shared by two faces goes to exactly one of them).
+      // Each crossing is computed from the edge's upper end, so a face
+      // sharing the edge the other way round gets the same value.
       crossings.clear();
       for (const Edge2& e : edges) {
         if ((e.a.y() > v) == (e.b.y() > v)) continue;
-        crossings.push_back(e.a.x() + (v - e.a.y()) * (e.b.x() - e.a.x()) /
-                                          (e.b.y() - e.a.y()));
+        const bool a_up = e.a.y() < e.b.y();
+        const Eigen::Vector2d& up = a_up ? e.a : e.b;
+        const Eigen::Vector2d& down = a_up ? e.b : e.a;
+        crossings.push_back(up.x() + (v - up.y()) * (down.x() - up.x()) /
+                                         (down.y() - up.y()));
       }
       std::sort(crossings.begin(), crossings.end());
       for (size_t k = 0; k + 1 < crossings.size(); k += 2) {
