@@ -114,6 +114,12 @@ TEST(SynthScene, BadScenesAreRefusedNamingTheFile) {
            "pixel_size": -1, "depth_scale": 1}, "objects": [)" +
            std::string(kBox) + "]}",
        "pixel_size"},
+      // 2^36 + 1 by 2^28: the product would overflow 64 bits.
+      {R"({"camera": {"model": "orthographic", "width": 68719476737,
+           "height": 268435456, "pixel_size": 1, "depth_scale": 1},
+           "objects": [)" +
+           std::string(kBox) + "]}",
+       "at most 32767"},
       {R"({"camera": {"model": "orthographic", "width": 64, "height": 4,
            "pixel_size": 1e999, "depth_scale": 1}, "objects": [)" +
            std::string(kBox) + "]}",
@@ -268,6 +274,12 @@ TEST(SynthScene, MaskFileWrittenWhenAsked) {
   for (size_t i = 0; i < r.labels.size(); ++i) {
     ASSERT_EQ(mask.values[i], r.labels[i] ? 255 : 0);
   }
+  // A scene without a mask written to the same prefix removes the old one,
+  // which would otherwise be read as this scene's region of interest.
+  WriteSynthResult(
+      dir / "t",
+      RenderScene(ReadSceneJson(DataDir() + "/box_clean.scene.json")));
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.mask.png"));
 }
 
 TEST(SynthScene, SameSceneSameBytes) {

@@ -142,8 +142,13 @@ Camera ReadCamera(const Json& j, const std::string& where, Scene& scene) {
   const int64_t width = Integer(Need(j, where, "width"), Sub(where, "width"));
   const int64_t height =
       Integer(Need(j, where, "height"), Sub(where, "height"));
-  if (width <= 0 || height <= 0 || width * height > kDefaultMaxPixels) {
-    Fail(where, "width and height must be positive and not absurd");
+  // Sides first, so the product cannot overflow; a PNG side is limited too.
+  constexpr int64_t kMaxSide = 32767;
+  if (width <= 0 || height <= 0 || width > kMaxSide || height > kMaxSide ||
+      width * height > kDefaultMaxPixels) {
+    Fail(where, "width and height must be positive, at most " +
+                    std::to_string(kMaxSide) + " and " +
+                    std::to_string(kDefaultMaxPixels) + " pixels in all");
   }
   c.width = static_cast<int>(width);
   c.height = static_cast<int>(height);
@@ -315,7 +320,10 @@ Polyhedron ReadObject(const Json& j, const std::string& where,
     p = ReadShape(j, w, type, scene_path);
     p.name = name;
     CheckPolyhedron(p);
-  } catch (const std::invalid_argument& e) {
+  } catch (const FieldError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // Shape builders throw invalid_argument; CGAL may throw logic_error.
     Fail(w, e.what());
   }
   return TransformPolyhedron(p, rot, trans);

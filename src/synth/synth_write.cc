@@ -129,6 +129,12 @@ void WriteSynthResult(const std::string& prefix, const SynthResult& r) {
     }
     throw;
   }
+  // A mask left by an earlier scene written to this prefix would be read
+  // with these images as their region of interest.
+  if (r.mask_image.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(prefix + ".mask.png", ec);
+  }
 }
 
 }  // namespace rangebrep
