@@ -29,7 +29,7 @@ TEST(SegmentCli, WritesLabelsMsSegAndDebugPictures) {
              Quote(dir / "labels.png") + " --ms-seg " +
              Quote(dir / "box.ms-seg") + " --debug " + Quote(dir / "debug"));
   ASSERT_EQ(result.status, 0) << result.output;
-  EXPECT_NE(result.output.find("3 regions"), std::string::npos)
+  EXPECT_TRUE(std::regex_search(result.output, std::regex(R"(: 3 regions,)")))
       << result.output;
   const LabelImage labels = ReadLabelImage(dir / "labels.png");
   EXPECT_EQ(labels.width, 256);
@@ -51,7 +51,7 @@ TEST(SegmentCli, WritesLabelsMsSegAndDebugPictures) {
   const auto eval =
       RunCli("eval " + Quote(dir / "labels.png") + " " + Quote(prefix));
   ASSERT_EQ(eval.status, 0) << eval.output;
-  EXPECT_NE(eval.output.find("\"correct\": 3"), std::string::npos)
+  EXPECT_TRUE(std::regex_search(eval.output, std::regex(R"("correct": 3,)")))
       << eval.output;
 }
 
@@ -64,6 +64,38 @@ TEST(SegmentCli, BadInputExitsTwoAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir / "l.png"));
   result = RunCli("segment " + Quote(DataDir() + "/box_clean.scene.json"));
   EXPECT_EQ(result.status, 2);  // no output asked for
+}
+
+TEST(SegmentCli, OutputsAreAllOrNothing) {
+  TempDir dir;
+  const std::string prefix = dir / "box";
+  ASSERT_EQ(RunCli("synth " + Quote(DataDir() + "/box_clean.scene.json") +
+                   " -o " + Quote(prefix))
+                .status,
+            0);
+  // The .ms-seg cannot be written: no labels file may be left either.
+  const auto result = RunCli("segment " + Quote(prefix + ".depth.png") +
+                             " --labels " + Quote(dir / "labels.png") +
+                             " --ms-seg " + Quote(dir / "no/such/x.ms-seg"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("x.ms-seg"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "labels.png"));
+}
+
+TEST(SegmentCli, EmptyImageIsBadInput) {
+  TempDir dir;
+  const std::string prefix = dir / "empty";
+  WritePng16(prefix + ".depth.png", 8, 6, std::vector<uint16_t>(48, 0));
+  ::rangebrep::testing::WriteText(
+      prefix + ".camera.json",
+      R"({"model": "orthographic", "width": 8, "height": 6, "cx": 3.5,
+          "cy": 2.5, "pixel_size": 1, "depth_scale": 1})");
+  const auto result = RunCli("segment " + Quote(prefix + ".depth.png") +
+                             " --labels " + Quote(dir / "l.png"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("no usable pixel"), std::string::npos)
+      << result.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "l.png"));
 }
 
 TEST(SegcompCli, EmptyFolderIsRefused) {

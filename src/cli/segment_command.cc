@@ -1,6 +1,7 @@
 // rangebrep segment INPUT --labels OUT.png [--ms-seg OUT.ms-seg]: the planar
 // regions of a range image (thesis 3.2.1-3.2.6).
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,11 +44,27 @@ void RegisterSegment(CLI::App& app) {
       throw std::invalid_argument(
           "segment: give --labels, --ms-seg or --debug");
     }
+    // Refuse unwritable outputs before the work, not after half of it.
+    for (const std::string* path : {&args->labels, &args->ms_seg}) {
+      if (path->empty()) continue;
+      const std::filesystem::path folder =
+          std::filesystem::absolute(*path).parent_path();
+      if (!std::filesystem::is_directory(folder)) {
+        throw InputError(*path, "its folder does not exist");
+      }
+    }
     const DepthInput input = ReadDepthInput(args->input, args->read);
     const PointGrid grid = MakePointGrid(input.image, input.camera);
+    if (grid.CountValid() == 0) {
+      throw InputError(input.depth_path,
+                       "no usable pixel (every depth is missing, masked out "
+                       "or not in front of the camera)");
+    }
     const SegmentationResult result = SegmentPointGrid(grid);
     const Segmentation& seg = result.segmentation;
     const int regions = static_cast<int>(seg.regions.size());
+    if (regions == 0)
+      throw Failure(input.depth_path + ": no planar region found");
     if (!args->ms_seg.empty() && regions > 245) {
       throw Failure("segment: " + std::to_string(regions) +
                     " regions do not fit an 8-bit .ms-seg (at most 245)");
@@ -55,19 +72,34 @@ void RegisterSegment(CLI::App& app) {
     if (regions > 65535) {
       throw Failure("segment: too many regions for a 16-bit label image");
     }
-    if (!args->labels.empty()) {
-      std::vector<uint16_t> pixels(seg.labels.begin(), seg.labels.end());
-      WritePng16(args->labels, seg.width, seg.height, pixels);
-    }
-    if (!args->ms_seg.empty()) {
-      std::vector<uint8_t> pixels(seg.labels.size());
-      for (size_t i = 0; i < pixels.size(); ++i) {
-        pixels[i] =
-            seg.labels[i] > 0 ? static_cast<uint8_t>(seg.labels[i] + 9) : 0;
+    // Each file is written whole (temporary file, rename); if a later one
+    // fails, the earlier ones are removed again.
+    std::vector<std::string> written;
+    try {
+      if (!args->labels.empty()) {
+        std::vector<uint16_t> pixels(seg.labels.begin(), seg.labels.end());
+        WritePng16(args->labels, seg.width, seg.height, pixels);
+        written.push_back(args->labels);
       }
-      WriteSunRaster(args->ms_seg, seg.width, seg.height, pixels);
+      if (!args->ms_seg.empty()) {
+        std::vector<uint8_t> pixels(seg.labels.size());
+        for (size_t i = 0; i < pixels.size(); ++i) {
+          pixels[i] =
+              seg.labels[i] > 0 ? static_cast<uint8_t>(seg.labels[i] + 9) : 0;
+        }
+        WriteSunRaster(args->ms_seg, seg.width, seg.height, pixels);
+        written.push_back(args->ms_seg);
+      }
+      if (!args->debug.empty()) {
+        WriteSegmentationDebug(args->debug, grid, result);
+      }
+    } catch (...) {
+      for (const std::string& path : written) {
+        std::error_code ec;
+        std::filesystem::remove(path, ec);
+      }
+      throw;
     }
-    if (!args->debug.empty()) WriteSegmentationDebug(args->debug, grid, result);
     std::printf("%s: %d regions, %zu jump lines (depth noise %.3g), %.1f ms\n",
                 input.depth_path.c_str(), regions, result.jump_lines.size(),
                 result.jumps.noise_sigma, result.timings.TotalMs());
