@@ -34,12 +34,16 @@ struct RegionOptions {
   // edges; a pixel joins a region when its normal is within angle_deg of the
   // region's running mean normal.
   double angle_deg = 10.0;
-  int shrink_passes = 0;  // 3x3 erosions before fitting (thesis 3.2.5.2)
+  // 3x3 erosions of the seeds before fitting (thesis 3.2.5.2). Off by
+  // default: on the ABW images it lost more narrow faces than the fits
+  // gained (the fits have a robust refit instead).
+  int shrink_passes = 0;
   // Adjacent regions merge when one plane fits each of them with an rms at
   // most merge_rms_factor times that region's own (or the noise).
   double merge_rms_factor = 2.0;
-  // Leftover pixels join the neighbouring region whose plane is within
-  // this many noise sigmas (and at least one pixel footprint).
+  // Regions grow over the pixels within this many sigmas of their plane,
+  // sigma the larger of the fit's rms and the depth noise, measured along
+  // the ray at the region's centroid.
   double grow_distance_sigmas = 5.0;
   // Robust refit: drop points farther than this many rms from the plane.
   double refit_sigmas = 2.5;
@@ -91,7 +95,8 @@ struct AdjacencyOptions {
 };
 
 // Which regions touch, and whether across a roof edge (their planes meet
-// there) or a jump (depths differ by more than the jump threshold).
+// there) or a jump (a jump edge pixel, or a pixel without data, lies
+// between them).
 std::vector<RegionAdjacency> FindAdjacency(
     const PointGrid& grid, const JumpEdgeMap& jumps,
     const Segmentation& segmentation, const AdjacencyOptions& options = {});
