@@ -7,6 +7,8 @@
 #include <cmath>
 #include <functional>
 
+#include "grid_fixture.h"
+
 namespace rangebrep {
 namespace {
 
@@ -32,25 +34,7 @@ Camera Pinhole(int w, int h) {
   return c;
 }
 
-// A grid whose depth at pixel (u, v) is depth(u, v); NaN = no data.
-PointGrid Grid(const Camera& camera,
-               const std::function<double(int, int)>& depth) {
-  PointGrid g;
-  g.camera = camera;
-  g.width = camera.width;
-  g.height = camera.height;
-  g.point_cam.resize(g.width * g.height);
-  g.valid.assign(g.width * g.height, 0);
-  for (int v = 0; v < g.height; ++v) {
-    for (int u = 0; u < g.width; ++u) {
-      const double z = depth(u, v);
-      if (!std::isfinite(z)) continue;
-      g.point_cam[g.Index(u, v)] = camera.Backproject({u, v}, z);
-      g.valid[g.Index(u, v)] = 1;
-    }
-  }
-  return g;
-}
+using ::rangebrep::testing::Grid;
 
 int CountJumps(const JumpEdgeMap& map) {
   return static_cast<int>(

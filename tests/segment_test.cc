@@ -7,6 +7,7 @@
 #include <functional>
 #include <set>
 
+#include "grid_fixture.h"
 #include "segment/plane_fit.h"
 
 namespace rangebrep {
@@ -25,24 +26,7 @@ Camera Ortho(int w, int h) {
   return c;
 }
 
-PointGrid Grid(const Camera& camera,
-               const std::function<double(int, int)>& depth) {
-  PointGrid g;
-  g.camera = camera;
-  g.width = camera.width;
-  g.height = camera.height;
-  g.point_cam.resize(g.width * g.height);
-  g.valid.assign(g.width * g.height, 0);
-  for (int v = 0; v < g.height; ++v) {
-    for (int u = 0; u < g.width; ++u) {
-      const double z = depth(u, v);
-      if (!std::isfinite(z)) continue;
-      g.point_cam[g.Index(u, v)] = camera.Backproject({u, v}, z);
-      g.valid[g.Index(u, v)] = 1;
-    }
-  }
-  return g;
-}
+using ::rangebrep::testing::Grid;
 
 Segmentation Segment(const PointGrid& g, std::vector<int> windows = {9, 5},
                      const RegionOptions& options = {}) {
