@@ -1,1 +1,2 @@
-rangebrep_stage(segment SOURCES regions.cc plane_fit.cc adjacency.cc DEPENDS rangebrep_edges)
+rangebrep_stage(segment SOURCES regions.cc plane_fit.cc adjacency.cc
+  pixel_bits.cc seeded_growth.cc DEPENDS rangebrep_edges)

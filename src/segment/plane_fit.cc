@@ -16,6 +16,14 @@ void PointMoments::Merge(const PointMoments& other) {
   sum_ += other.sum_ + other.count_ * delta;
 }
 
+PointMoments MomentSums::Moments() const {
+  const double xx = sq_xy.x(), yy = sq_xy.y(), xz = z_xy.x(), yz = z_xy.y();
+  Eigen::Matrix3d outer;
+  outer << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  return PointMoments(origin, count, Eigen::Vector3d(s_xy.x(), s_xy.y(), sz),
+                      outer);
+}
+
 double PointMoments::MeanSquaredDistance(const Plane& plane) const {
   if (count_ == 0) return 0.0;
   // E[(n.p + d)^2] with p = origin + q: n^T E[q q^T] n + 2 e n^T E[q] + e^2,

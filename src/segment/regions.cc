@@ -4,8 +4,10 @@
 // merge of adjacent regions whose planes agree.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <queue>
 #include <set>
@@ -14,12 +16,24 @@
 #include <vector>
 
 #include "rangebrep/segment.h"
+#include "segment/pixel_bits.h"
 #include "segment/plane_fit.h"
+#include "segment/seeded_growth.h"
 
 namespace rangebrep {
 namespace {
 
+using segment_internal::ForNeighbours;
+using segment_internal::GrowthPlane;
+using segment_internal::kEachByte;
+using segment_internal::kHole;
+using segment_internal::kOpen;
+using segment_internal::kUsable;
+using segment_internal::Load8;
+using segment_internal::LowestBit;
+using segment_internal::MomentSums;
 using segment_internal::PointMoments;
+using segment_internal::SeededGrowth;
 
 struct RegionFit {
   PointMoments moments;
@@ -49,48 +63,118 @@ class UnionFind {
   std::vector<int> parent_;
 };
 
+// The first open pixel (kOpen in bits) at or after from, or n: skips eight
+// closed ones at a time.
+int NextOpen(const uint8_t* bits, int n, int from) {
+  int p = from;
+  for (; p + 8 <= n; p += 8) {
+    if (Load8(bits + p) & (kEachByte * kOpen)) break;
+  }
+  while (p < n && !(bits[p] & kOpen)) ++p;
+  return p;
+}
+
+// Pixels, with room for every pixel of the image, allocated once and never
+// zeroed: only the part in use is ever touched.
+class PixelList {
+ public:
+  explicit PixelList(int capacity) : data_(new int[capacity]) {}
+  size_t size() const { return size_; }
+  void resize(size_t size) { size_ = size; }
+  void push_back(int pixel) { data_[size_++] = pixel; }
+  int operator[](size_t k) const { return data_[k]; }
+  int* data() { return data_.get(); }
+  const int* data() const { return data_.get(); }
+  int* begin() { return data(); }
+  int* end() { return data() + size_; }
+  const int* begin() const { return data(); }
+  const int* end() const { return data() + size_; }
+
+ private:
+  std::unique_ptr<int[]> data_;
+  size_t size_ = 0;
+};
+
+// Raw arrays, so that no store through one forces the others to be
+// reloaded in the hot loops.
+struct PixelMaps {
+  int width;
+  int count;      // pixels
+  uint8_t* bits;  // PixelBits, kOpen where a seeding may still take a pixel
+  int* labels;
+};
+
 // Seeds grown over candidate pixels: 4-connected, each pixel's normal within
 // the angle of both the seed's normal and the region's running mean
-// (thesis 3.2.5.1, with connectivity instead of a whole-image scan).
-int GrowSeeds(const PointGrid& grid, const NormalMap& normals,
-              const std::vector<uint8_t>& candidate, double cos_angle,
-              int min_seed_pixels, int last_label, std::vector<int>& labels) {
-  const int w = grid.width, h = grid.height;
-  const int n = w * h;
-  std::vector<uint8_t> tried(n, 0);
-  std::vector<int> queue;
-  queue.reserve(n);
+// (thesis 3.2.5.1, with connectivity instead of a whole-image scan). Open
+// pixels: the candidates not yet labelled or tried, closed as they are. The
+// new labels go into labels and their pixels onto added (the queue of each
+// growth is its tail).
+int GrowSeeds(const NormalMap& normals, const PixelMaps& maps, double cos_angle,
+              int min_seed_pixels, int last_label, PixelList& added) {
+  const int w = maps.width, n = maps.count;
+  uint8_t* bits = maps.bits;
+  int* labels = maps.labels;
+  const Eigen::Vector3f* normal = normals.normal_cam.data();
   int next = last_label + 1;
-  for (int start = 0; start < n; ++start) {
-    if (!candidate[start] || labels[start] != 0 || tried[start]) continue;
-    const Eigen::Vector3f seed = normals.normal_cam[start];
+  for (int start = NextOpen(bits, n, 0); start < n;
+       start = NextOpen(bits, n, start + 1)) {
+    const Eigen::Vector3f seed = normal[start];
     Eigen::Vector3f sum = seed;
-    queue.clear();
-    queue.push_back(start);
+    const size_t from = added.size();
+    int* queue = added.data() + from;
+    int size = 0;
+    queue[size++] = start;
     labels[start] = next;
-    for (size_t head = 0; head < queue.size(); ++head) {
+    bits[start] &= ~kOpen;
+    for (int head = 0; head < size; ++head) {
       const int p = queue[head];
-      const int u = p % w, v = p / w;
-      const Eigen::Vector3f mean = sum.normalized();
-      const int neighbours[4] = {u > 0 ? p - 1 : -1, u + 1 < w ? p + 1 : -1,
-                                 v > 0 ? p - w : -1, v + 1 < h ? p + w : -1};
-      for (int q : neighbours) {
-        if (q < 0 || !candidate[q] || labels[q] != 0 || tried[q]) continue;
-        const Eigen::Vector3f& nq = normals.normal_cam[q];
-        if (nq.dot(seed) < cos_angle || nq.dot(mean) < cos_angle) continue;
+      // The mean as it is before p's neighbours join, computed only once one
+      // of them is close enough to the seed to need it.
+      Eigen::Vector3f mean;
+      bool have_mean = false;
+      ForNeighbours(p, w, bits[p], [&](int q) {
+        if (!(bits[q] & kOpen)) return;
+        const Eigen::Vector3f& nq = normal[q];
+        if (nq.dot(seed) < cos_angle) return;
+        if (!have_mean) mean = sum.normalized(), have_mean = true;
+        if (nq.dot(mean) < cos_angle) return;
         labels[q] = next;
+        bits[q] &= ~kOpen;
         sum += nq;
-        queue.push_back(q);
-      }
+        queue[size++] = q;
+      });
     }
-    if (static_cast<int>(queue.size()) < min_seed_pixels) {
-      // Too small to seed; its pixels may still join a region later.
-      for (int p : queue) labels[p] = 0, tried[p] = 1;
+    if (size < min_seed_pixels) {
+      // Too small to seed; its pixels stay closed (tried) here but may still
+      // join a region later.
+      for (int k = 0; k < size; ++k) labels[queue[k]] = 0;
+      added.resize(from);
     } else {
+      added.resize(from + size);
       ++next;
     }
   }
   return next - 1;
+}
+
+// Collects in queue (room for every pixel) the open pixels 4-connected to
+// start, closing them; returns how many.
+int ConnectedOpen(const PixelMaps& maps, int start, int* queue) {
+  const int w = maps.width;
+  uint8_t* bits = maps.bits;
+  int size = 0;
+  queue[size++] = start;
+  bits[start] &= ~kOpen;
+  for (int head = 0; head < size; ++head) {
+    const int p = queue[head];
+    ForNeighbours(p, w, bits[p], [&](int q) {
+      if (!(bits[q] & kOpen)) return;
+      bits[q] &= ~kOpen;
+      queue[size++] = q;
+    });
+  }
+  return size;
 }
 
 // One 3x3 erosion (thesis 3.2.5.2): a pixel stays when its 8 neighbours all
@@ -117,111 +201,101 @@ std::vector<int> Shrink(const std::vector<int>& labels, int w, int h) {
   return out;
 }
 
-// The fit of each region's pixels, then one refit without the points
-// farther than refit_sigmas rms from the first plane.
+// Part of a list of pixels.
+struct PixelRange {
+  const int* first;
+  const int* last;
+  const int* begin() const { return first; }
+  const int* end() const { return last; }
+};
+
+// Adds the points of pixels (ascending, labelled >= first_label) to
+// sums[label - first_label] where take says so. The sums of a run of one
+// label stay in registers.
+template <typename Take>
+void Accumulate(const PointGrid& grid, const std::vector<int>& labels,
+                PixelRange pixels, int first_label,
+                std::vector<MomentSums>& sums, Take& take) {
+  const Eigen::Vector3d* points = grid.point_cam.data();
+  const int* label = labels.data();
+  int current = 0;
+  MomentSums run;
+  for (int p : pixels) {
+    const int l = label[p];
+    const Eigen::Vector3d& point = points[p];
+    if (l != current) {
+      if (current != 0) sums[current - first_label] = run;
+      current = l;
+      run = sums[l - first_label];
+      take.Begin(l, point, run);
+    }
+    if (take(point)) run.Add(point);
+  }
+  if (current != 0) sums[current - first_label] = run;
+}
+
+// The first pass: every point, each label's origin its first point.
+struct TakeAll {
+  void Begin(int, const Eigen::Vector3d& point, MomentSums& run) const {
+    if (run.count == 0) run.origin = point;
+  }
+  bool operator()(const Eigen::Vector3d&) const { return true; }
+};
+
+// The refit: the points near the first plane.
+struct TakeInliers {
+  TakeInliers(const std::vector<RegionFit>& fits, double refit_sigmas,
+              double noise_sigma)
+      : fits(fits), refit_sigmas(refit_sigmas), noise_sigma(noise_sigma) {}
+
+  const std::vector<RegionFit>& fits;
+  const double refit_sigmas, noise_sigma;
+  bool ok = false;  // of the label being summed
+  Plane plane;
+  double limit = 0.0;
+
+  void Begin(int l, const Eigen::Vector3d&, MomentSums&) {
+    const RegionFit& fit = fits[l - 1];
+    ok = fit.ok;
+    plane = fit.plane;
+    limit = refit_sigmas * std::max(fit.rms, 0.1 * noise_sigma);
+  }
+  bool operator()(const Eigen::Vector3d& point) const {
+    return ok && std::abs(plane.SignedDistance(point)) <= limit;
+  }
+};
+
+// The fit of each region's pixels (pixels: those labelled first_label to
+// last_label, ascending), then one refit without the points farther than
+// refit_sigmas rms from the first plane.
 void FitRegions(const PointGrid& grid, const std::vector<int>& labels,
-                int first_label, int last_label, double refit_sigmas,
-                double noise_sigma, std::vector<RegionFit>& fits) {
+                PixelRange pixels, int first_label, int last_label,
+                double refit_sigmas, double noise_sigma,
+                std::vector<RegionFit>& fits) {
   fits.resize(last_label);
   const int count = last_label - first_label + 1;
   if (count <= 0) return;
-  std::vector<bool> started(count, false);
-  auto index = [&](int l) { return l - first_label; };
-  for (size_t i = 0; i < labels.size(); ++i) {
-    const int l = labels[i];
-    if (l < first_label) continue;
-    if (!started[index(l)]) {
-      fits[l - 1].moments = PointMoments(grid.point_cam[i]);
-      started[index(l)] = true;
-    }
-    fits[l - 1].moments.Add(grid.point_cam[i]);
-  }
-  std::vector<PointMoments> inliers(count);
+  std::vector<MomentSums> sums(count);
+  TakeAll all;
+  Accumulate(grid, labels, pixels, first_label, sums, all);
   for (int l = first_label; l <= last_label; ++l) {
     RegionFit& fit = fits[l - 1];
+    fit.moments = sums[l - first_label].Moments();
     fit.ok = fit.moments.Fit(grid.camera, &fit.plane, &fit.rms);
-    if (fit.ok) inliers[index(l)] = PointMoments(fit.moments.Centroid());
+    sums[l - first_label] = MomentSums();
+    if (fit.ok) sums[l - first_label].origin = fit.moments.Centroid();
   }
-  for (size_t i = 0; i < labels.size(); ++i) {
-    const int l = labels[i];
-    if (l < first_label || !fits[l - 1].ok) continue;
-    const RegionFit& fit = fits[l - 1];
-    const double limit = refit_sigmas * std::max(fit.rms, 0.1 * noise_sigma);
-    if (std::abs(fit.plane.SignedDistance(grid.point_cam[i])) <= limit) {
-      inliers[index(l)].Add(grid.point_cam[i]);
-    }
-  }
+  TakeInliers inliers(fits, refit_sigmas, noise_sigma);
+  Accumulate(grid, labels, pixels, first_label, sums, inliers);
   for (int l = first_label; l <= last_label; ++l) {
     RegionFit refit;
-    refit.moments = inliers[index(l)];
+    refit.moments = sums[l - first_label].Moments();
     if (fits[l - 1].ok &&
         refit.moments.Fit(grid.camera, &refit.plane, &refit.rms)) {
       refit.ok = true;
       fits[l - 1] = refit;
     }
   }
-}
-
-// Seeded region growing (Adams and Bischof 1994) by distance to the
-// planes: from the seed pixels, every valid pixel next to a region is queued
-// with its distance to that region's plane, relative to the region's
-// tolerance (set along the ray, where a range sensor's errors lie, at the
-// region's centroid), and pixels are taken nearest first. So where two
-// regions meet each pixel goes to the plane it lies on, whichever seed is
-// nearer in the image, and no pixel joins a plane farther than tolerated.
-std::vector<int> SeededGrowth(const PointGrid& grid,
-                              const std::vector<RegionFit>& fits,
-                              const std::vector<double>& tolerance,
-                              const std::vector<int>& seeds) {
-  const int w = grid.width, h = grid.height;
-  constexpr int kBuckets = 64;
-  struct Entry {
-    int pixel;
-    int label;
-  };
-  std::vector<std::vector<Entry>> buckets(kBuckets);
-  std::vector<int> labels = seeds;
-  std::vector<double> inverse_tolerance(tolerance.size());
-  for (size_t k = 0; k < tolerance.size(); ++k) {
-    inverse_tolerance[k] = tolerance[k] > 0.0 ? 1.0 / tolerance[k] : 0.0;
-  }
-  int lowest = kBuckets;
-  auto offer = [&](int p) {
-    const int u = p % w, v = p / w;
-    const int l = labels[p];
-    if (l <= 0 || !fits[l - 1].ok) return;
-    for (int q : {u > 0 ? p - 1 : -1, u + 1 < w ? p + 1 : -1,
-                  v > 0 ? p - w : -1, v + 1 < h ? p + w : -1}) {
-      if (q < 0 || labels[q] != 0 || !grid.valid[q]) continue;
-      const double relative =
-          std::abs(fits[l - 1].plane.SignedDistance(grid.point_cam[q])) *
-          inverse_tolerance[l - 1];
-      if (!(relative <= 1.0)) continue;
-      const int key =
-          std::min(kBuckets - 1, static_cast<int>(relative * kBuckets));
-      buckets[key].push_back({q, l});
-      lowest = std::min(lowest, key);
-    }
-  };
-  for (int p = 0; p < w * h; ++p) offer(p);
-  while (lowest < kBuckets) {
-    std::vector<Entry>& bucket = buckets[lowest];
-    if (bucket.empty()) {
-      ++lowest;
-      continue;
-    }
-    // Take the bucket whole (FIFO), then look again from the lowest.
-    std::vector<Entry> taking;
-    taking.swap(bucket);
-    const int level = lowest;
-    for (const Entry& e : taking) {
-      if (labels[e.pixel] != 0) continue;
-      labels[e.pixel] = e.label;
-      offer(e.pixel);
-    }
-    if (lowest == level && buckets[level].empty()) ++lowest;
-  }
-  return labels;
 }
 
 // How well one plane fits two point sets: the larger, over the two, of the
@@ -240,26 +314,57 @@ double MergeCost(const RegionFit& a, const RegionFit& b, double noise,
   return std::max(relative(a), relative(b));
 }
 
+// Whether the 16 pixels from row[0], the one after them and the 16 below
+// carry one label. Not inlined: alone, the compiler vectorises it.
+[[gnu::noinline]] bool OneLabel(const int* row, const int* below) {
+  int differ = 0;
+  for (int k = 0; k < 16; ++k) {
+    differ |= (row[k] ^ row[k + 1]) | (row[k] ^ below[k]);
+  }
+  return differ == 0;
+}
+
+// Which labels touch which, as 4-neighbours.
+std::vector<std::set<int>> TouchingLabels(const std::vector<int>& labels, int w,
+                                          int h, size_t label_count) {
+  std::vector<std::set<int>> neighbours(label_count + 1);
+  // Borders run along rows and columns: a pair just seen is not looked up.
+  int last[2][2] = {{0, 0}, {0, 0}};
+  auto touch = [&](int dir, int a, int b) {
+    if (b <= 0 || b == a || (last[dir][0] == a && last[dir][1] == b)) return;
+    last[dir][0] = a, last[dir][1] = b;
+    neighbours[a].insert(b);
+    neighbours[b].insert(a);
+  };
+  for (int v = 0; v < h; ++v) {
+    const int* row = labels.data() + static_cast<size_t>(v) * w;
+    // The last row is its own row below, so it finds no vertical pairs.
+    const int* below = v + 1 < h ? row + w : row;
+    auto pixel = [&](int u) {
+      const int l = row[u];
+      if (l <= 0) return;
+      if (u + 1 < w) touch(0, l, row[u + 1]);
+      touch(1, l, below[u]);
+    };
+    int u = 0;
+    for (; u + 16 < w; u += 16) {
+      // Most blocks lie inside one region.
+      if (OneLabel(row + u, below + u)) continue;
+      for (int k = 0; k < 16; ++k) pixel(u + k);
+    }
+    for (; u < w; ++u) pixel(u);
+  }
+  return neighbours;
+}
+
 // Agglomerative merging over the region adjacency graph: the pair with the
 // lowest cost merges first, costs of pairs touching a merged region are
 // recomputed, until no pair has cost <= 1.
 void MergeCoplanarRegions(const PointGrid& grid, const std::vector<int>& labels,
                           double noise, const RegionOptions& options,
                           std::vector<RegionFit>& fits, UnionFind& sets) {
-  const int w = grid.width, h = grid.height;
-  std::vector<std::set<int>> neighbours(fits.size() + 1);
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const int i = v * w + u;
-      const int l = labels[i];
-      if (l <= 0) continue;
-      for (int j : {u + 1 < w ? i + 1 : -1, v + 1 < h ? i + w : -1}) {
-        if (j < 0 || labels[j] <= 0 || labels[j] == l) continue;
-        neighbours[l].insert(labels[j]);
-        neighbours[labels[j]].insert(l);
-      }
-    }
-  }
+  std::vector<std::set<int>> neighbours =
+      TouchingLabels(labels, grid.width, grid.height, fits.size());
   struct Candidate {
     double cost;
     int a, b;  // a < b
@@ -322,56 +427,354 @@ void MergeCoplanarRegions(const PointGrid& grid, const std::vector<int>& labels,
 // took (mixed pixels at jumps, outliers) go to the neighbouring region with
 // the nearest plane, and one-pixel holes of no data inside a region (dropped
 // measurements) to that region, so label images describe faces, not only
-// the pixels that fit them.
-void FillGaps(const PointGrid& grid, const std::vector<Region>& regions,
-              int fill_passes, std::vector<int>& labels) {
+// the pixels that fit them. Counts the pixels it gives each region.
+void FillGaps(const PointGrid& grid, const std::vector<uint8_t>& bits,
+              int fill_passes, std::vector<Region>& regions,
+              std::vector<int>& labels) {
   const int w = grid.width, h = grid.height;
-  auto neighbours = [&](int p, int out[4]) {
-    const int u = p % w, v = p / w;
-    out[0] = u > 0 ? p - 1 : -1;
-    out[1] = u + 1 < w ? p + 1 : -1;
-    out[2] = v > 0 ? p - w : -1;
-    out[3] = v + 1 < h ? p + w : -1;
-  };
   std::vector<std::pair<int, int>> decided;
-  int around[4];
+  auto apply = [&] {
+    for (const auto& [p, l] : decided) {
+      labels[p] = l;
+      ++regions[l - 1].pixel_count;
+    }
+  };
   for (int pass = 0; pass < fill_passes; ++pass) {
     decided.clear();
-    for (int p = 0; p < w * h; ++p) {
-      if (labels[p] != 0 || !grid.valid[p]) continue;
-      neighbours(p, around);
-      int best = 0;
-      double best_distance = 0.0;
-      for (int q : around) {
-        if (q < 0 || labels[q] <= 0) continue;
-        const double distance = std::abs(
-            regions[labels[q] - 1].plane.SignedDistance(grid.point_cam[p]));
-        if (best == 0 || distance < best_distance) {
-          best = labels[q];
-          best_distance = distance;
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        const int p = v * w + u;
+        if (labels[p] != 0 || !grid.valid[p]) continue;
+        const int around[4] = {u > 0 ? p - 1 : -1, u + 1 < w ? p + 1 : -1,
+                               v > 0 ? p - w : -1, v + 1 < h ? p + w : -1};
+        int best = 0;
+        double best_distance = 0.0;
+        for (int q : around) {
+          if (q < 0 || labels[q] <= 0) continue;
+          const double distance = std::abs(
+              regions[labels[q] - 1].plane.SignedDistance(grid.point_cam[p]));
+          if (best == 0 || distance < best_distance) {
+            best = labels[q];
+            best_distance = distance;
+          }
         }
+        if (best > 0) decided.emplace_back(p, best);
       }
-      if (best > 0) decided.emplace_back(p, best);
     }
     if (decided.empty()) break;
-    for (const auto& [p, l] : decided) labels[p] = l;
+    apply();
   }
+  // Holes: only invalid pixels with 3 valid neighbours can have 3 labelled
+  // ones (labels lie on valid pixels), and few have; 8 at a time.
   decided.clear();
-  for (int p = 0; p < w * h; ++p) {
-    if (labels[p] != 0 || grid.valid[p]) continue;
-    neighbours(p, around);
-    for (int a = 0; a < 4; ++a) {
-      if (around[a] < 0 || labels[around[a]] <= 0) continue;
-      int same = 0;
-      for (int q : around) same += q >= 0 && labels[q] == labels[around[a]];
-      if (same >= 3) {
-        decided.emplace_back(p, labels[around[a]]);
-        break;
+  const int n = w * h;
+  for (int start = 0; start < n; start += 8) {
+    if (start + 8 <= n && !(Load8(bits.data() + start) & (kEachByte * kHole))) {
+      continue;
+    }
+    for (int p = start; p < std::min(start + 8, n); ++p) {
+      if (!(bits[p] & kHole) || labels[p] != 0) continue;
+      int around[4] = {0, 0, 0, 0};  // the neighbours' labels, 0 if none
+      int k = 0;
+      ForNeighbours(p, w, bits[p], [&](int q) { around[k++] = labels[q]; });
+      for (int l : around) {
+        if (l <= 0) continue;
+        int same = 0;
+        for (int m : around) same += m == l;
+        if (same >= 3) {
+          decided.emplace_back(p, l);
+          break;
+        }
       }
     }
   }
-  for (const auto& [p, l] : decided) labels[p] = l;
+  apply();
 }
+
+// Puts the pixels of the image (of n pixels) that pixels lists from index
+// from on in scan order.
+void ToScanOrder(int n, size_t from, PixelList& pixels) {
+  const size_t count = pixels.size() - from;
+  if (count * 32 < static_cast<size_t>(n)) {
+    std::sort(pixels.begin() + from, pixels.end());
+    return;
+  }
+  // Many: mark them in a bitmap, read it back in order.
+  std::vector<uint64_t> marked((n + 63) / 64, 0);
+  for (const int* p = pixels.begin() + from; p != pixels.end(); ++p) {
+    marked[*p >> 6] |= uint64_t{1} << (*p & 63);
+  }
+  int* out = pixels.data() + from;
+  for (size_t word = 0; word < marked.size(); ++word) {
+    for (uint64_t bits = marked[word]; bits != 0; bits &= bits - 1) {
+      *out++ = static_cast<int>(word * 64) + LowestBit(bits);
+    }
+  }
+}
+
+// One SegmentRegions call. grown_ is always seeds_ plus the pixels the last
+// growth labelled, and the stages share their buffers, so no label image is
+// copied or allocated more than once.
+class Segmenter {
+ public:
+  Segmenter(const PointGrid& grid, const JumpEdgeMap& jumps,
+            const RegionOptions& options)
+      : grid_(grid),
+        jumps_(jumps),
+        options_(options),
+        n_(grid.width * grid.height),
+        min_pixels_(options.min_region_pixels > 0 ? options.min_region_pixels
+                                                  : std::max(10, n_ / 10000)),
+        cos_angle_(std::cos(options.angle_deg * M_PI / 180.0)),
+        bits_(segment_internal::PixelBits(grid, jumps.is_jump)),
+        seeds_(n_, 0),
+        grown_(n_, 0),
+        seed_counts_(1, 0),
+        seed_pixels_(n_),
+        growth_(grid) {}
+
+  // Seeds regions where the regions so far, grown, leave pixels uncovered
+  // (narrow faces have no normal at a coarse scale).
+  void SeedScale(const SurfaceScale& scale, bool first_scale) {
+    OpenFree(scale.normals.has_normal.data(), scale.roofs.is_roof.data());
+    const int first_label = last_label_ + 1;
+    last_label_ =
+        GrowSeeds(scale.normals, Maps(), cos_angle_,
+                  std::max(3, min_pixels_ / 2), last_label_, seed_pixels_);
+    if (first_scale) seg_.labels_before_shrink = grown_;
+    AddSeeds(first_label);
+  }
+
+  // What no scale could seed (faces whose normals are all noise, e.g.
+  // scanner column artefacts): connected leftovers that one plane fits
+  // within the noise become regions of their own.
+  void SeedLeftovers() {
+    if (!(options_.leftover_rms_sigmas > 0.0)) return;
+    OpenFree(nullptr, nullptr);
+    const int first_label = last_label_ + 1;
+    const PixelMaps maps = Maps();
+    for (int start = NextOpen(maps.bits, n_, 0); start < n_;
+         start = NextOpen(maps.bits, n_, start + 1)) {
+      const size_t from = seed_pixels_.size();
+      int* queue = seed_pixels_.data() + from;  // the list's tail
+      const int size = ConnectedOpen(maps, start, queue);
+      if (size < min_pixels_) continue;
+      MomentSums sums;
+      sums.origin = grid_.point_cam[start];
+      for (int k = 0; k < size; ++k) sums.Add(grid_.point_cam[queue[k]]);
+      Plane plane;
+      double rms;
+      if (!sums.Moments().Fit(grid_.camera, &plane, &rms)) continue;
+      if (rms > options_.leftover_rms_sigmas * jumps_.noise_sigma) continue;
+      ++last_label_;
+      for (int k = 0; k < size; ++k) grown_[queue[k]] = last_label_;
+      seed_pixels_.resize(from + size);
+    }
+    AddSeeds(first_label);
+  }
+
+  // Merges adjacent regions whose planes agree, grows the merged regions
+  // again from their seeds and numbers the final ones in scan order.
+  Segmentation Finish() {
+    const int seed_count = last_label_;
+    UnionFind sets(seed_count + 1);
+    MergeCoplanarRegions(grid_, grown_, jumps_.noise_sigma, options_, fits_,
+                         sets);
+    // Regions too small to keep, counted as merged, give their pixels to
+    // their neighbours when all grow once more from their seeds.
+    std::vector<int> size = seed_counts_;
+    for (int p : growth_.grown()) ++size[grown_[p]];
+    std::vector<int> merged_size(seed_count + 1, 0);
+    for (int l = 1; l <= seed_count; ++l) merged_size[sets.Find(l)] += size[l];
+    std::vector<int> relabel(seed_count + 1, 0);
+    std::vector<int> count(seed_count + 1, 0);  // after the last growth
+    for (int l = 1; l <= seed_count; ++l) {
+      const int root = sets.Find(l);
+      if (merged_size[root] >= min_pixels_ && fits_[root - 1].ok) {
+        relabel[l] = root;
+        count[root] += seed_counts_[l];
+      }
+    }
+    // Back to the seeds, relabelled.
+    for (int p : growth_.grown()) grown_[p] = 0;
+    for (int p : seed_pixels_) {
+      grown_[p] = relabel[seeds_[p]];
+      if (grown_[p] == 0) growth_.Unseed(p);
+    }
+    seg_.labels_shrunk = std::move(seeds_);
+    growth_.Run(bits_, GrowthPlanes(), grown_);
+    for (int p : growth_.grown()) ++count[grown_[p]];
+    Renumber(count);
+    FillGaps(grid_, bits_, options_.fill_passes, seg_.regions, grown_);
+    seg_.width = grid_.width;
+    seg_.height = grid_.height;
+    seg_.labels = std::move(grown_);
+    return std::move(seg_);
+  }
+
+ private:
+  // Opens the usable pixels no region has grown over, those with a normal
+  // and no roof edge only where has_normal and is_roof are given.
+  void OpenFree(const uint8_t* has_normal, const uint8_t* is_roof) {
+    // Local pointers, so that the byte stores do not force reloads and the
+    // loops vectorise.
+    uint8_t* bits = bits_.data();
+    const int* grown = grown_.data();
+    const int n = n_;
+    if (has_normal == nullptr) {
+      for (int i = 0; i < n; ++i) {
+        const int open = ((bits[i] & kUsable) != 0) & (grown[i] == 0);
+        bits[i] = static_cast<uint8_t>((bits[i] & ~kOpen) | open * kOpen);
+      }
+      return;
+    }
+    for (int i = 0; i < n; ++i) {
+      const int open = ((bits[i] & kUsable) != 0) & (grown[i] == 0) &
+                       (has_normal[i] != 0) & (is_roof[i] == 0);
+      bits[i] = static_cast<uint8_t>((bits[i] & ~kOpen) | open * kOpen);
+    }
+  }
+
+  PixelMaps Maps() { return {grid_.width, n_, bits_.data(), grown_.data()}; }
+
+  // Makes the new labels (first_label on, pixels listed in seed_pixels_
+  // after the seeds) seeds, fits their planes and grows all regions again
+  // from their seeds.
+  void AddSeeds(int first_label) {
+    // Nothing new: seeds, planes and hence the growth stay as they are.
+    if (first_label > last_label_) return;
+    seed_counts_.resize(last_label_ + 1, 0);
+    const size_t from = seed_count_;
+    const std::vector<int>* fit_labels = &grown_;
+    std::vector<int> core;
+    if (options_.shrink_passes == 0) {
+      ToScanOrder(n_, from, seed_pixels_);
+      int* seed = seeds_.data();
+      const int* grown = grown_.data();
+      for (size_t k = from; k < seed_pixels_.size(); ++k) {
+        const int p = seed_pixels_[k];
+        seed[p] = grown[p];
+        ++seed_counts_[grown[p]];
+        growth_.Seed(p);
+      }
+    } else {
+      core = ShrunkSeeds(first_label);
+      fit_labels = &core;
+    }
+    seed_count_ = seed_pixels_.size();
+    const PixelRange added = {seed_pixels_.data() + from,
+                              seed_pixels_.data() + seed_count_};
+    FitRegions(grid_, *fit_labels, added, first_label, last_label_,
+               options_.refit_sigmas, jumps_.noise_sigma, fits_);
+    for (int p : growth_.grown()) grown_[p] = 0;  // back to the seeds
+    growth_.Run(bits_, GrowthPlanes(), grown_);
+  }
+
+  // The new regions shrunk away from their boundaries, where normals and
+  // depths are least reliable (small regions whole), become the seeds; the
+  // rest of their pixels are freed. Returns the shrunk label image.
+  std::vector<int> ShrunkSeeds(int first_label) {
+    const int w = grid_.width, h = grid_.height;
+    std::vector<int> core(n_, 0);
+    for (int i = 0; i < n_; ++i) {
+      if (grown_[i] >= first_label) core[i] = grown_[i];
+    }
+    for (int pass = 0; pass < options_.shrink_passes; ++pass) {
+      core = Shrink(core, w, h);
+    }
+    std::vector<int> core_count(last_label_ + 1, 0);
+    for (int l : core) ++core_count[l];
+    seed_pixels_.resize(seed_count_);
+    for (int i = 0; i < n_; ++i) {
+      const int l = grown_[i];
+      if (l >= first_label && core_count[l] < 3) core[i] = l;
+      if (core[i] > 0) {
+        seeds_[i] = core[i];
+        ++seed_counts_[core[i]];
+        growth_.Seed(i);
+        seed_pixels_.push_back(i);
+      } else if (l >= first_label) {
+        grown_[i] = 0;
+      }
+    }
+    return core;
+  }
+
+  // Each plane with its growth tolerance, set along the ray (where a range
+  // sensor's errors lie) at the region's centroid.
+  std::vector<GrowthPlane> GrowthPlanes() const {
+    std::vector<GrowthPlane> planes(fits_.size());
+    for (size_t k = 0; k < fits_.size(); ++k) {
+      const RegionFit& f = fits_[k];
+      if (!f.ok) continue;
+      const Eigen::Vector3d c = f.moments.Centroid();
+      const Eigen::Vector3d ray = grid_.camera.IsPinhole()
+                                      ? Eigen::Vector3d(c.normalized())
+                                      : Eigen::Vector3d::UnitZ();
+      const double cosine =
+          std::max(0.05, std::abs(f.plane.normal_cam.dot(ray)));
+      // Along the ray at the centroid, then as a distance from the plane.
+      const double tolerance = options_.grow_distance_sigmas *
+                               std::max(f.rms / cosine, jumps_.noise_sigma) *
+                               cosine;
+      planes[k].plane = f.plane;
+      planes[k].inverse_tolerance = tolerance > 0.0 ? 1.0 / tolerance : 0.0;
+      planes[k].ok = true;
+    }
+    return planes;
+  }
+
+  // Final labels, numbered in scan order; regions with fewer than
+  // min_pixels_ pixels (count) or no plane are dropped.
+  void Renumber(const std::vector<int>& count) {
+    constexpr int kUnseen = -1;
+    std::vector<int> renumber(count.size(), kUnseen);  // 0: dropped
+    renumber[0] = 0;
+    int* label = grown_.data();
+    const int n = n_;
+    for (int i = 0; i < n; ++i) {
+      const int l = label[i];
+      if (renumber[l] == kUnseen) {
+        renumber[l] = count[l] < min_pixels_ || !fits_[l - 1].ok
+                          ? 0
+                          : NewRegion(l, count[l]);
+      }
+      label[i] = renumber[l];
+    }
+  }
+
+  int NewRegion(int l, int pixel_count) {
+    const RegionFit& fit = fits_[l - 1];
+    Region region;
+    region.label = static_cast<int>(seg_.regions.size()) + 1;
+    region.pixel_count = pixel_count;
+    region.plane = fit.plane;
+    region.rms_residual = fit.rms;
+    region.fit_count = fit.moments.count();
+    region.centroid_cam = fit.moments.Centroid();
+    seg_.regions.push_back(region);
+    return region.label;
+  }
+
+  const PointGrid& grid_;
+  const JumpEdgeMap& jumps_;
+  const RegionOptions& options_;
+  const int n_;
+  const int min_pixels_;
+  const double cos_angle_;
+  std::vector<uint8_t> bits_;  // PixelBits, and kOpen while seeding
+  std::vector<int> seeds_;     // the seed pixels of every region
+  std::vector<int> grown_;
+  std::vector<int> seed_counts_;  // seed pixels per label
+  // The seed pixels (in scan order for each seeding), then those of the
+  // regions the seeding under way found.
+  PixelList seed_pixels_;
+  size_t seed_count_ = 0;  // of seed_pixels_
+  std::vector<RegionFit> fits_;
+  int last_label_ = 0;
+  SeededGrowth growth_;
+  Segmentation seg_;
+};
 
 }  // namespace
 
@@ -396,166 +799,14 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
                             const std::vector<SurfaceScale>& scales,
                             const RegionOptions& options) {
   options.Check();
-  const int w = grid.width, h = grid.height;
-  const int n = w * h;
-  Segmentation seg;
-  seg.width = w;
-  seg.height = h;
-  const int min_pixels = options.min_region_pixels > 0
-                             ? options.min_region_pixels
-                             : std::max(10, n / 10000);
-  const double cos_angle = std::cos(options.angle_deg * M_PI / 180.0);
-  auto tolerances = [&](const std::vector<RegionFit>& f) {
-    std::vector<double> t(f.size(), 0.0);
-    for (size_t k = 0; k < f.size(); ++k) {
-      if (!f[k].ok) continue;
-      const Eigen::Vector3d c = f[k].moments.Centroid();
-      const Eigen::Vector3d ray = grid.camera.IsPinhole()
-                                      ? Eigen::Vector3d(c.normalized())
-                                      : Eigen::Vector3d::UnitZ();
-      const double cosine =
-          std::max(0.05, std::abs(f[k].plane.normal_cam.dot(ray)));
-      // Along the ray at the centroid, then as a distance from the plane.
-      t[k] = options.grow_distance_sigmas *
-             std::max(f[k].rms / cosine, jumps.noise_sigma) * cosine;
-    }
-    return t;
-  };
-
-  // Coarse to fine: each scale seeds regions where the regions so far,
-  // grown, leave pixels uncovered (narrow faces have no normal at a coarse
-  // scale); each plane is fitted to its seed pixels.
-  std::vector<int> seeds(n, 0);  // the seed pixels of every region
-  std::vector<int> grown(n, 0);
-  std::vector<RegionFit> fits;
-  int last_label = 0;
-  std::vector<uint8_t> candidate(n);
-  auto add_seeds = [&](const std::vector<int>& labels, int first_label) {
-    // Fit each new plane to its seed region, shrunk away from its boundary
-    // where normals and depths are least reliable (small regions whole).
-    std::vector<int> core(n, 0);
-    for (int i = 0; i < n; ++i) {
-      if (labels[i] >= first_label) core[i] = labels[i];
-    }
-    for (int pass = 0; pass < options.shrink_passes; ++pass) {
-      core = Shrink(core, w, h);
-    }
-    std::vector<int> core_count(last_label + 1, 0);
-    for (int l : core) ++core_count[l];
-    for (int i = 0; i < n; ++i) {
-      const int l = labels[i];
-      if (l >= first_label && core_count[l] < 3) core[i] = l;
-      if (core[i] > 0) seeds[i] = core[i];
-    }
-    FitRegions(grid, core, first_label, last_label, options.refit_sigmas,
-               jumps.noise_sigma, fits);
-    grown = SeededGrowth(grid, fits, tolerances(fits), seeds);
-  };
+  // Coarse to fine: each scale seeds regions where the regions so far leave
+  // pixels uncovered; each plane is fitted to its seed pixels.
+  Segmenter segmenter(grid, jumps, options);
   for (const SurfaceScale& scale : scales) {
-    for (int i = 0; i < n; ++i) {
-      candidate[i] = grid.valid[i] && grown[i] == 0 &&
-                     scale.normals.has_normal[i] && !jumps.is_jump[i] &&
-                     !scale.roofs.is_roof[i];
-    }
-    const int first_label = last_label + 1;
-    std::vector<int> seeded = grown;
-    last_label = GrowSeeds(grid, scale.normals, candidate, cos_angle,
-                           std::max(3, min_pixels / 2), last_label, seeded);
-    if (&scale == &scales.front()) seg.labels_before_shrink = seeded;
-    add_seeds(seeded, first_label);
+    segmenter.SeedScale(scale, &scale == &scales.front());
   }
-  // Last, what no scale could seed (faces whose normals are all noise, e.g.
-  // scanner column artefacts): connected leftovers that one plane fits
-  // within the noise become regions of their own.
-  {
-    std::vector<int> leftover(n, 0);
-    std::vector<int> queue;
-    const int first_label = last_label + 1;
-    for (int start = 0; options.leftover_rms_sigmas > 0.0 && start < n;
-         ++start) {
-      if (!grid.valid[start] || jumps.is_jump[start] || grown[start] != 0 ||
-          leftover[start] != 0) {
-        continue;
-      }
-      queue.assign(1, start);
-      leftover[start] = -1;
-      for (size_t head = 0; head < queue.size(); ++head) {
-        const int p = queue[head];
-        const int u = p % w, v = p / w;
-        for (int q : {u > 0 ? p - 1 : -1, u + 1 < w ? p + 1 : -1,
-                      v > 0 ? p - w : -1, v + 1 < h ? p + w : -1}) {
-          if (q < 0 || !grid.valid[q] || jumps.is_jump[q] || grown[q] != 0 ||
-              leftover[q] != 0) {
-            continue;
-          }
-          leftover[q] = -1;
-          queue.push_back(q);
-        }
-      }
-      if (static_cast<int>(queue.size()) < min_pixels) continue;
-      PointMoments moments(grid.point_cam[start]);
-      for (int p : queue) moments.Add(grid.point_cam[p]);
-      Plane plane;
-      double rms;
-      if (!moments.Fit(grid.camera, &plane, &rms)) continue;
-      if (rms > options.leftover_rms_sigmas * jumps.noise_sigma) continue;
-      ++last_label;
-      for (int p : queue) leftover[p] = last_label;
-    }
-    if (last_label >= first_label) add_seeds(leftover, first_label);
-  }
-  seg.labels_shrunk = seeds;
-  std::vector<int> labels = grown;
-  const int seed_count = last_label;
-
-  // Merge adjacent regions whose planes agree, best pairs first, and grow
-  // the merged regions again from their seeds.
-  UnionFind sets(seed_count + 1);
-  MergeCoplanarRegions(grid, labels, jumps.noise_sigma, options, fits, sets);
-  // Regions too small to keep, counted as merged, give their pixels to
-  // their neighbours when all grow once more from their seeds.
-  std::vector<int> count(seed_count + 1, 0);
-  for (int l : labels) {
-    if (l > 0) ++count[sets.Find(l)];
-  }
-  for (int& l : seeds) {
-    if (l <= 0) continue;
-    l = sets.Find(l);
-    if (count[l] < min_pixels || !fits[l - 1].ok) l = 0;
-  }
-  labels = SeededGrowth(grid, fits, tolerances(fits), seeds);
-  count.assign(seed_count + 1, 0);
-  for (int l : labels) ++count[l];
-
-  // Final labels, numbered in scan order.
-  std::vector<int> renumber(seed_count + 1, 0);
-  for (int i = 0; i < n; ++i) {
-    const int l = labels[i];
-    if (l <= 0) continue;
-    if (count[l] < min_pixels || !fits[l - 1].ok) {
-      labels[i] = 0;
-      continue;
-    }
-    if (renumber[l] == 0) {
-      renumber[l] = static_cast<int>(seg.regions.size()) + 1;
-      Region region;
-      region.label = renumber[l];
-      region.plane = fits[l - 1].plane;
-      region.rms_residual = fits[l - 1].rms;
-      region.fit_count = fits[l - 1].moments.count();
-      region.centroid_cam = fits[l - 1].moments.Centroid();
-      seg.regions.push_back(region);
-    }
-    labels[i] = renumber[l];
-    ++seg.regions[labels[i] - 1].pixel_count;
-  }
-  FillGaps(grid, seg.regions, options.fill_passes, labels);
-  for (Region& region : seg.regions) region.pixel_count = 0;
-  for (int l : labels) {
-    if (l > 0) ++seg.regions[l - 1].pixel_count;
-  }
-  seg.labels = std::move(labels);
-  return seg;
+  segmenter.SeedLeftovers();
+  return segmenter.Finish();
 }
 
 }  // namespace rangebrep
