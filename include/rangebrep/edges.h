@@ -33,7 +33,10 @@ struct JumpEdgeMap {
   // Sobel depth gradient, depth units per pixel, and its direction (thesis
   // 3.2.1; the direction guides the Hough voting).
   std::vector<float> magnitude;
-  std::vector<float> direction;  // atan2(g_v, g_u), radians, pointing deeper
+  // atan2(g_v, g_u), radians, pointing deeper. Computed only where the
+  // gradient passes the footprint and noise floors (or threshold_override),
+  // which every jump pixel does; 0 elsewhere.
+  std::vector<float> direction;
   std::vector<uint8_t> is_jump;  // 1 = jump edge pixel
   double noise_sigma = 0.0;      // estimated depth noise, depth units
 };
@@ -95,7 +98,7 @@ struct RoofEdgeOptions {
 struct RoofEdgeMap {
   int width = 0;
   int height = 0;
-  std::vector<float> magnitude_deg;  // largest angle, degrees
+  std::vector<float> magnitude_deg;  // largest angle, degrees (to 1e-5)
   std::vector<uint8_t> is_roof_raw;  // before jump suppression
   std::vector<uint8_t> is_roof;      // after
 };

@@ -1,11 +1,21 @@
 // Surface normals per pixel (thesis 3.2.3), both of the thesis's methods.
+//
+// The least-squares method runs as one sweep down the image for all the
+// windows at once. The summed-area table of the fit's moments is kept only
+// for the rows the largest window reaches (a ring, cache resident, instead
+// of ~19 MB), built in the same order as a whole table so the sums are the
+// same. Windows whose pixels are all usable (most) are fitted a row at a
+// time in loops the compiler vectorises, from known geometric moments; the
+// others (near jumps, holes and the border) one by one.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <memory>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
+#include "edges/simd_clones.h"
 #include "rangebrep/edges.h"
 
 namespace rangebrep {
@@ -19,162 +29,652 @@ Eigen::Vector3d TowardsSensor(const Eigen::Vector3d& n,
   return facing < 0.0 ? -n : n;
 }
 
-// Summed-area tables of the nine moments of the least-squares fit of
-// w = a u + b v + c, over the pixels that may take part.
-class MomentTables {
- public:
-  static constexpr int kChannels = 9;  // 1 u v uu uv vv w uw vw
+// 1 / sqrt(x) for a normal x > 0 to a few ulps: a bit-pattern estimate and
+// three Newton steps. Plain arithmetic, so loops of it vectorise (sqrt and
+// division do not, and are slow) and it is the same on every machine.
+inline double InverseSqrt(double x) {
+  uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  bits = 0x5fe6eb50c7b537a9ull - (bits >> 1);
+  double y;
+  std::memcpy(&y, &bits, sizeof y);
+  const double half = 0.5 * x;
+  y *= 1.5 - half * y * y;
+  y *= 1.5 - half * y * y;
+  y *= 1.5 - half * y * y;
+  return y;
+}
 
-  MomentTables(const PointGrid& grid, const std::vector<uint8_t>& usable,
-               double u0, double v0, double w_scale)
-      : stride_(grid.width + 1),
-        sums_(static_cast<size_t>(stride_) * (grid.height + 1) * kChannels,
-              0.0) {
-    const bool pinhole = grid.camera.IsPinhole();
-    for (int v = 0; v < grid.height; ++v) {
-      double row[kChannels] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-      for (int u = 0; u < grid.width; ++u) {
-        const int i = grid.Index(u, v);
-        if (usable[i]) {
-          const double z = grid.point_cam[i].z();
-          // A plane is linear in the image in Z (orthographic) or 1/Z
-          // (pinhole: n.X + d = 0 with X = Z ((u - cx) / fx, ...) ).
-          const double w = (pinhole ? 1.0 / z : z) * w_scale;
-          const double x = u - u0, y = v - v0;
-          const double m[kChannels] = {1,     x, y,     x * x, x * y,
-                                       y * y, w, x * w, y * w};
-          for (int c = 0; c < kChannels; ++c) row[c] += m[c];
-        }
-        double* out = At(u + 1, v + 1);
-        const double* above = At(u + 1, v);
-        for (int c = 0; c < kChannels; ++c) out[c] = above[c] + row[c];
+// Whether InverseSqrt may be used for a squared length (else the length
+// is zero, not finite or extreme).
+inline bool Normalisable(double length2) {
+  return (length2 > 1e-290) & (length2 < 1e290);
+}
+
+// sum[k] = above[k] + sum[k], as a whole table adds a row's running sums to
+// the row above.
+RANGEBREP_SIMD_CLONES void AddRow(const double* __restrict above, int n,
+                                  double* __restrict sum) {
+  for (int k = 0; k < n; ++k) sum[k] = above[k] + sum[k];
+}
+
+// The summed-area table of the nine moments of the least-squares fit of
+// w = a u + b v + c over the usable pixels (measured, not jump edges), for a
+// ring of 2 reach + 2 table rows; channel by channel, so a row of windows
+// reads contiguous sums.
+class MomentRing {
+ public:
+  enum Channel { kN, kU, kV, kUU, kUV, kVV, kW, kUW, kVW, kChannels };
+
+  MomentRing(const PointGrid& grid, int reach, double w_scale)
+      : grid_(grid),
+        w_scale_(w_scale),
+        row_size_(grid.width + 1),
+        rows_(2 * reach + 2),
+        sums_(static_cast<size_t>(rows_) * kChannels * row_size_, 0.0),
+        z_(grid.width),
+        w_(grid.width) {}
+
+  // Adds table row t (the sums over image rows < t), from image row t - 1
+  // and table row t - 1; rows before t - 2 reach - 1 are overwritten.
+  void Build(int t, const uint8_t* usable) {
+    const int width = grid_.width;
+    const int v = t - 1;
+    const Eigen::Vector3d* points = &grid_.point_cam[grid_.Index(0, v)];
+    for (int u = 0; u < width; ++u) z_[u] = points[u].z();
+    // A plane is linear in the image in Z (orthographic) or 1/Z (pinhole:
+    // n.X + d = 0 with X = Z ((u - cx) / fx, ...) ).
+    if (grid_.camera.IsPinhole()) {
+      for (int u = 0; u < width; ++u) {
+        w_[u] = usable[u] ? (1.0 / z_[u]) * w_scale_ : 0.0;
+      }
+    } else {
+      for (int u = 0; u < width; ++u) {
+        w_[u] = usable[u] ? z_[u] * w_scale_ : 0.0;
       }
     }
+    double* out[kChannels];
+    const double* above[kChannels];
+    for (int c = 0; c < kChannels; ++c) {
+      out[c] = Channel(t, c);
+      above[c] = Channel(t - 1, c);
+    }
+    // The row's running sums over its usable pixels, then the row above
+    // added to them, as a whole table does.
+    const double u0 = 0.5 * width, y = v - 0.5 * grid_.height;
+    double row[kChannels] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    for (int c = 0; c < kChannels; ++c) out[c][0] = 0.0;
+    for (int u = 0; u < width; ++u) {
+      const double x = u - u0, w = w_[u];
+      if (usable[u]) {
+        row[kN] += 1;
+        row[kU] += x;
+        row[kV] += y;
+        row[kUU] += x * x;
+        row[kUV] += x * y;
+        row[kVV] += y * y;
+        row[kW] += w;
+        row[kUW] += x * w;
+        row[kVW] += y * w;
+      }
+      for (int c = 0; c < kChannels; ++c) out[c][u + 1] = row[c];
+    }
+    // The channels of a table row are contiguous (entry 0 of each is 0).
+    AddRow(above[0], kChannels * row_size_, out[0]);
   }
 
-  // Moments of the box [u0, u1] x [v0, v1] (inclusive).
-  void Box(int u0, int v0, int u1, int v1, double out[kChannels]) const {
-    const double* a = At(u1 + 1, v1 + 1);
-    const double* b = At(u0, v1 + 1);
-    const double* c = At(u1 + 1, v0);
-    const double* d = At(u0, v0);
-    for (int k = 0; k < kChannels; ++k) out[k] = a[k] - b[k] - c[k] + d[k];
+  // Table row t, channel c: entry u is the sum over columns < u. Channel
+  // c + 1 follows channel_stride() entries on.
+  int channel_stride() const { return row_size_; }
+  const double* Channel(int t, int c) const {
+    return &sums_[(static_cast<size_t>(t % rows_) * kChannels + c) * row_size_];
   }
 
  private:
-  const double* At(int u, int v) const {
-    return &sums_[(static_cast<size_t>(v) * stride_ + u) * kChannels];
+  double* Channel(int t, int c) {
+    return &sums_[(static_cast<size_t>(t % rows_) * kChannels + c) * row_size_];
   }
-  double* At(int u, int v) {
-    return &sums_[(static_cast<size_t>(v) * stride_ + u) * kChannels];
-  }
-  int stride_;
+
+  const PointGrid& grid_;
+  double w_scale_;
+  int row_size_;
+  int rows_;
   std::vector<double> sums_;
+  std::vector<double> z_, w_;
 };
 
-// Chebyshev distance from each pixel to the nearest jump pixel (capped):
-// a window of radius d - 1 around the pixel holds no jump pixel, and so no
-// pixel from the far side of a jump either.
-std::vector<int> DistanceToJumps(const JumpEdgeMap& jumps, int cap) {
-  const int w = jumps.width, h = jumps.height;
-  std::vector<int> d(static_cast<size_t>(w) * h);
-  for (size_t i = 0; i < d.size(); ++i) d[i] = jumps.is_jump[i] ? 0 : cap;
-  for (int v = 0; v < h; ++v) {  // forward pass: up-left neighbours
+// Chebyshev distance from each pixel to the nearest jump pixel, capped at
+// cap, row by row: a window of radius d - 1 around the pixel holds no jump
+// pixel, and so no pixel from the far side of a jump either. The distance
+// along each row is kept for a ring of 2 cap - 1 rows; the distance is the
+// least over the rows dv away of max(|dv|, distance along the row), the
+// same as the two-pass chamfer transform.
+class JumpDistance {
+ public:
+  JumpDistance(const JumpEdgeMap& jumps, int cap)
+      : jumps_(jumps),
+        cap_(cap),
+        rows_(2 * cap - 1),
+        along_(static_cast<size_t>(rows_) * jumps.width),
+        any_(rows_, 0),
+        distance_(jumps.width) {}
+
+  // The distances of image row v; rows up to v + cap - 1 are read.
+  const uint8_t* Row(int v) {
+    const int w = jumps_.width, h = jumps_.height;
+    while (built_ < std::min(h - 1, v + cap_ - 1)) BuildAlong(++built_);
+    uint8_t* d = distance_.data();
+    std::fill(d, d + w, static_cast<uint8_t>(cap_));
+    const int lo = std::max(0, v - cap_ + 1);
+    const int hi = std::min(h - 1, v + cap_ - 1);
+    for (int r = lo; r <= hi; ++r) {
+      if (!any_[r % rows_]) continue;  // no jump: all cap
+      const uint8_t k = static_cast<uint8_t>(std::abs(r - v));
+      const uint8_t* along = &along_[static_cast<size_t>(r % rows_) * w];
+      for (int u = 0; u < w; ++u) d[u] = std::min(d[u], std::max(k, along[u]));
+    }
+    return d;
+  }
+
+ private:
+  // The distance along row r to its nearest jump pixel (capped): cap
+  // everywhere, then less within cap of each jump pixel (few per row).
+  void BuildAlong(int r) {
+    const int w = jumps_.width;
+    const uint8_t* jump = &jumps_.is_jump[static_cast<size_t>(r) * w];
+    uint8_t* along = &along_[static_cast<size_t>(r % rows_) * w];
+    bool any = false;
     for (int u = 0; u < w; ++u) {
-      int& x = d[v * w + u];
-      if (u > 0) x = std::min(x, d[v * w + u - 1] + 1);
-      if (v > 0) {
-        for (int du = -1; du <= 1; ++du) {
-          if (u + du >= 0 && u + du < w)
-            x = std::min(x, d[(v - 1) * w + u + du] + 1);
+      // Eight pixels at a time where there is no jump.
+      if ((u & 7) == 0 && u + 8 <= w) {
+        uint64_t word;
+        std::memcpy(&word, jump + u, sizeof word);
+        if (word == 0) {
+          u += 7;
+          continue;
         }
       }
-    }
-  }
-  for (int v = h - 1; v >= 0; --v) {  // backward pass: down-right neighbours
-    for (int u = w - 1; u >= 0; --u) {
-      int& x = d[v * w + u];
-      if (u + 1 < w) x = std::min(x, d[v * w + u + 1] + 1);
-      if (v + 1 < h) {
-        for (int du = -1; du <= 1; ++du) {
-          if (u + du >= 0 && u + du < w)
-            x = std::min(x, d[(v + 1) * w + u + du] + 1);
-        }
+      if (!jump[u]) continue;
+      if (!any) std::fill(along, along + w, static_cast<uint8_t>(cap_));
+      any = true;
+      const int lo = std::max(0, u - cap_ + 1),
+                hi = std::min(w - 1, u + cap_ - 1);
+      for (int k = lo; k <= hi; ++k) {
+        along[k] = std::min(along[k], static_cast<uint8_t>(std::abs(k - u)));
       }
     }
+    any_[r % rows_] = any;
   }
-  return d;
-}
+
+  const JumpEdgeMap& jumps_;
+  int cap_;
+  int rows_;
+  std::vector<uint8_t> along_;
+  std::vector<uint8_t> any_;
+  std::vector<uint8_t> distance_;
+  int built_ = -1;
+};
 
 // The image-domain fit's scale: w = Z / mean Z or mean Z / Z is about 1,
 // so the determinant test below is scale free.
-double DepthScale(const PointGrid& grid, const std::vector<uint8_t>& usable) {
+double DepthScale(const PointGrid& grid, const JumpEdgeMap& jumps) {
   double z_sum = 0.0;
   int z_count = 0;
-  for (size_t i = 0; i < usable.size(); ++i) {
-    if (usable[i]) z_sum += grid.point_cam[i].z(), ++z_count;
+  for (size_t i = 0; i < grid.valid.size(); ++i) {
+    if (grid.valid[i] && !jumps.is_jump[i]) {
+      z_sum += grid.point_cam[i].z(), ++z_count;
+    }
   }
   if (z_count == 0) return 0.0;
   const double z_mean = z_sum / z_count;
   return grid.camera.IsPinhole() ? z_mean : 1.0 / z_mean;
 }
 
-void LeastSquaresNormals(const PointGrid& grid, const JumpEdgeMap& jumps,
-                         const std::vector<uint8_t>& usable,
-                         const MomentTables& tables, double w_scale,
-                         const NormalOptions& options, NormalMap& map) {
-  const Camera& camera = grid.camera;
-  const double u0 = 0.5 * grid.width, v0 = 0.5 * grid.height;
-  const int r_max = options.window / 2;
-  const std::vector<int> jump_distance = DistanceToJumps(jumps, r_max + 1);
-  double m[MomentTables::kChannels];
-  for (int v = 0; v < grid.height; ++v) {
-    for (int u = 0; u < grid.width; ++u) {
-      const int i = grid.Index(u, v);
-      if (!usable[i]) continue;
-      // Smaller windows near jumps, none right beside one.
-      const int r = std::min(r_max, jump_distance[i] - 1);
-      if (r < 1) continue;
+// The first u in [from, to) with flag[u] != 0, else to; eight at a time
+// over runs of 0.
+inline int NextSet(const uint8_t* flag, int from, int to) {
+  int u = from;
+  for (; u < to && (u & 7) != 0; ++u) {
+    if (flag[u]) return u;
+  }
+  for (; u + 8 <= to; u += 8) {
+    uint64_t word;
+    std::memcpy(&word, flag + u, sizeof word);
+    if (word != 0) break;
+  }
+  for (; u < to; ++u) {
+    if (flag[u]) return u;
+  }
+  return to;
+}
+
+// What the windows of one image row share.
+struct RowInput {
+  int v;
+  const uint8_t* usable;
+  const uint8_t* jump_distance;  // see JumpDistance
+  const double *x, *y, *z;       // point_cam
+};
+
+// Fills the normals of one window, an image row at a time.
+class WindowFit {
+ public:
+  WindowFit(const PointGrid& grid, const NormalOptions& options, double w_scale,
+            NormalMap& map)
+      : grid_(grid),
+        camera_(grid.camera),
+        w_scale_(w_scale),
+        map_(map),
+        r_max_(options.window / 2),
+        state_(grid.width),
+        run_(grid.width),
+        rest_(grid.width),
+        normal_(3 * static_cast<size_t>(grid.width)),
+        table_rows_(2 * r_max_ + 2),
+        min_support_(r_max_ + 1) {
+    for (int r = 1; r <= r_max_; ++r) {
       const int side = 2 * r + 1;
-      const int min_support = options.min_support > 0
-                                  ? std::min(options.min_support, side * side)
-                                  : (side * side + 1) / 2;
-      tables.Box(std::max(0, u - r), std::max(0, v - r),
-                 std::min(grid.width - 1, u + r),
-                 std::min(grid.height - 1, v + r), m);
-      const double n = m[0];
-      if (n < min_support) continue;
-      const double su = m[1] / n, sv = m[2] / n, sw = m[6] / n;
-      const double cuu = m[3] / n - su * su, cuv = m[4] / n - su * sv;
-      const double cvv = m[5] / n - sv * sv;
-      const double cuw = m[7] / n - su * sw, cvw = m[8] / n - sv * sw;
-      const double det = cuu * cvv - cuv * cuv;
-      // A window whose pixels lie (nearly) on one image line fixes no plane.
-      if (!(det > 1e-3 * (cuu + cvv) * (cuu + cvv) * 0.25)) continue;
-      const double a = (cuw * cvv - cvw * cuv) / det;
-      const double b = (cvw * cuu - cuw * cuv) / det;
-      // w = a x + b y + c with x = u - u0, y = v - v0.
-      const double c = sw - a * su - b * sv;
-      Eigen::Vector3d normal;
-      if (camera.IsPinhole()) {
-        // w_scale / Z = a (u - u0) + b (v - v0) + c, u = fx X / Z + cx.
-        normal =
-            Eigen::Vector3d(a * camera.fx, b * camera.fy,
-                            a * (camera.cx - u0) + b * (camera.cy - v0) + c);
-      } else {
-        // Z = (a (u - u0) + b (v - v0) + c) / w_scale, u = X / s + cx.
-        normal = Eigen::Vector3d(a / camera.pixel_size, b / camera.pixel_size,
-                                 -w_scale);
+      min_support_[r] = options.min_support > 0
+                            ? std::min(options.min_support, side * side)
+                            : (side * side + 1) / 2;
+    }
+    const double side = 2 * r_max_ + 1;
+    full_count_ = side * side;
+    // A full window's centred second moments: var(u) = var(v) =
+    // (side^2 - 1) / 12, cov(u, v) = 0.
+    full_variance_ = (side * side - 1) / 12;
+  }
+
+  void Row(const RowInput& in, const MomentRing& ring) {
+    const int w = grid_.width, h = grid_.height, r_max = r_max_;
+    const int v = in.v;
+    const int stride = ring.channel_stride();
+    // Table rows v - r_max .. v + r_max + 1 (clipped to the table).
+    for (int k = 0; k < 2 * r_max + 2; ++k) {
+      table_rows_[k] = ring.Channel(std::clamp(v - r_max + k, 0, h), 0);
+    }
+    // Full-radius windows inside the image a run of columns at a time
+    // (runs of usable pixels with no jump in reach), the rest one by one
+    // (usable pixels with a jump 1 to r_max away or near the border).
+    const uint8_t* usable = in.usable;
+    const uint8_t* distance = in.jump_distance;
+    uint8_t* run = run_.data();
+    uint8_t* rest = rest_.data();
+    const int lo = r_max, hi = w - r_max;
+    const bool rows_inside = v >= r_max && v + r_max < h && lo < hi;
+    const uint8_t reach = static_cast<uint8_t>(r_max);
+    for (int u = 0; u < w; ++u) {
+      const uint8_t clear = distance[u] > reach;
+      run[u] = usable[u] & clear;
+      rest[u] = usable[u] & !clear & (distance[u] >= 2);
+    }
+    if (rows_inside) {
+      for (int u = NextSet(run, lo, hi); u < hi; u = NextSet(run, u, hi)) {
+        const int first = u;
+        while (u < hi && run[u]) ++u;
+        if (camera_.IsPinhole()) {
+          RunOfWindows<true>(in, first, u, stride);
+        } else {
+          RunOfWindows<false>(in, first, u, stride);
+        }
       }
-      const double length = normal.norm();
-      if (!(length > 0.0) || !std::isfinite(length)) continue;
-      map.normal_cam[i] =
-          TowardsSensor(normal / length, grid.point_cam[i], camera)
-              .cast<float>();
-      map.has_normal[i] = 1;
+    }
+    // Runs could not take the border columns (or any, near the border rows).
+    const int first_run = rows_inside ? lo : w, last_run = rows_inside ? hi : w;
+    for (int u = 0; u < w; ++u) {
+      if (u == first_run) u = last_run;  // the runs' columns: rest only
+      if (u >= w) break;
+      rest[u] |= run[u];
+    }
+    for (int u = NextSet(rest, 0, w); u < w; u = NextSet(rest, u + 1, w)) {
+      // Smaller windows near jumps, none right beside one.
+      AnyWindow(in, u, std::min(r_max, distance[u] - 1), stride);
     }
   }
-}
+
+ private:
+  // The windows of columns [lo, hi), all full-radius, inside the image
+  // and with no jump: first as full windows (no unusable pixel, most),
+  // then the others as general ones, a run of them at a time.
+  template <bool kPinhole>
+  void RunOfWindows(const RowInput& in, int lo, int hi, int stride) {
+    const int r_max = r_max_, v = in.v, n = hi - lo;
+    // Entry u - r_max of the table rows v - r_max and v + r_max + 1, and
+    // the entry side further: the window's corners.
+    Corners corners;
+    corners.side = 2 * r_max + 1;
+    for (int k = 0; k < MomentRing::kChannels; ++k) {
+      corners.top[k] = table_rows_[0] + k * stride + lo - r_max;
+      corners.bottom[k] = table_rows_[2 * r_max + 1] + k * stride + lo - r_max;
+    }
+    Constants f;
+    f.first_u = lo;
+    f.u0 = 0.5 * grid_.width;
+    f.v0 = 0.5 * grid_.height;
+    f.yc = v - f.v0;
+    f.fx = camera_.fx;
+    f.fy = camera_.fy;
+    f.cx = camera_.cx;
+    f.cy = camera_.cy;
+    f.dy = camera_.cy - v;
+    f.count = full_count_;
+    f.variance = full_variance_;
+    f.ortho_z = -full_count_ * full_variance_ * camera_.pixel_size * w_scale_;
+    f.ortho_scale = -w_scale_ * camera_.pixel_size;
+    f.min_support = min_support_[r_max];
+    double* state = state_.data();
+    float *x = normal_.data(), *y = x + n, *z = y + n;
+    FitFullWindows<kPinhole>(corners, f, in.x + lo, in.y + lo, in.z + lo, n,
+                             state, x, y, z);
+    // The others: a run at a time.
+    for (int j = 0; j < n;) {
+      if (state[j] != 0.0) {
+        ++j;
+        continue;
+      }
+      const int first = j;
+      while (j < n && state[j] == 0.0) ++j;
+      Corners part = corners;
+      for (int k = 0; k < MomentRing::kChannels; ++k) {
+        part.top[k] += first;
+        part.bottom[k] += first;
+      }
+      Constants g = f;
+      g.first_u = lo + first;
+      FitWindows<kPinhole>(part, g, in.x + lo + first, in.y + lo + first,
+                           in.z + lo + first, j - first, state + first,
+                           x + first, y + first, z + first);
+    }
+    const int i = grid_.Index(lo, v);
+    Eigen::Vector3f* normal = &map_.normal_cam[i];
+    uint8_t* has = &map_.has_normal[i];
+    for (int j = 0; j < n; ++j) {
+      if (state[j] == 1.0) {
+        normal[j] = Eigen::Vector3f(x[j], y[j], z[j]);
+        has[j] = 1;
+      } else if (state[j] == 3.0) {
+        AnyWindow(in, lo + j, r_max, stride);  // too close to call here
+      }
+    }
+  }
+
+  struct Corners {
+    int side;
+    const double* top[MomentRing::kChannels];
+    const double* bottom[MomentRing::kChannels];
+  };
+  struct Constants {
+    int first_u;
+    double u0, v0, yc, fx, fy, cx, cy, dy, count, variance, ortho_z;
+    double ortho_scale, min_support;
+  };
+
+  // The full windows of a run (see RunOfWindows), in a loop that
+  // vectorises: state[j] 1 with the normal's components, or 0 (not full).
+  template <bool kPinhole>
+  RANGEBREP_SIMD_CLONES static void FitFullWindows(
+      const Corners& s, const Constants& f, const double* __restrict px,
+      const double* __restrict py, const double* __restrict pz, int n,
+      double* __restrict state, float* __restrict ox, float* __restrict oy,
+      float* __restrict oz) {
+    using M = MomentRing;
+    const int side = s.side;
+    const double* __restrict tn = s.top[M::kN];
+    const double* __restrict bn = s.bottom[M::kN];
+    const double* __restrict tw = s.top[M::kW];
+    const double* __restrict bw = s.bottom[M::kW];
+    const double* __restrict tuw = s.top[M::kUW];
+    const double* __restrict buw = s.bottom[M::kUW];
+    const double* __restrict tvw = s.top[M::kVW];
+    const double* __restrict bvw = s.bottom[M::kVW];
+    for (int j = 0; j < n; ++j) {
+      const double sum_n = bn[j + side] - bn[j] - tn[j + side] + tn[j];
+      const double sum_w = bw[j + side] - bw[j] - tw[j + side] + tw[j];
+      const double sum_uw = buw[j + side] - buw[j] - tuw[j + side] + tuw[j];
+      const double sum_vw = bvw[j + side] - bvw[j] - tvw[j + side] + tvw[j];
+      const double u = f.first_u + j, xc = u - f.u0;
+      // Sums of (x - xc) w and (y - yc) w: n var times the slopes a, b.
+      const double su = sum_uw - xc * sum_w, sv = sum_vw - f.yc * sum_w;
+      double nx, ny, nz;
+      if (kPinhole) {
+        // n var (a fx, b fy, a (cx - u0) + b (cy - v0) + c), see AnyWindow.
+        nx = su * f.fx;
+        ny = sv * f.fy;
+        nz = su * (f.cx - u) + sv * f.dy + sum_w * f.variance;
+      } else {
+        nx = su;
+        ny = sv;
+        nz = f.ortho_z;
+      }
+      const double length2 = nx * nx + ny * ny + nz * nz;
+      state[j] = ((sum_n == f.count) & Normalisable(length2)) ? 1.0 : 0.0;
+      const double inverse = InverseSqrt(length2);
+      nx *= inverse;
+      ny *= inverse;
+      nz *= inverse;
+      const double facing =
+          kPinhole ? -(nx * px[j] + ny * py[j] + nz * pz[j]) : -nz;
+      const double sign = facing < 0.0 ? -1.0 : 1.0;
+      ox[j] = static_cast<float>(sign * nx);
+      oy[j] = static_cast<float>(sign * ny);
+      oz[j] = static_cast<float>(sign * nz);
+    }
+  }
+
+  // AnyWindow for a run of full-radius windows inside the image, in a loop
+  // that vectorises, with the same arithmetic: state[j] 1 with the normal's
+  // components, 2 for none, or 3 when the determinant test is too close to
+  // call here or the normal's length is extreme (AnyWindow decides).
+  template <bool kPinhole>
+  RANGEBREP_SIMD_CLONES static void FitWindows(
+      const Corners& s, const Constants& f, const double* __restrict px,
+      const double* __restrict py, const double* __restrict pz, int n,
+      double* __restrict state, float* __restrict ox, float* __restrict oy,
+      float* __restrict oz) {
+    using M = MomentRing;
+    const int side = s.side;
+    const double* __restrict t0 = s.top[0];
+    const double* __restrict t1 = s.top[1];
+    const double* __restrict t2 = s.top[2];
+    const double* __restrict t3 = s.top[3];
+    const double* __restrict t4 = s.top[4];
+    const double* __restrict t5 = s.top[5];
+    const double* __restrict t6 = s.top[6];
+    const double* __restrict t7 = s.top[7];
+    const double* __restrict t8 = s.top[8];
+    const double* __restrict b0 = s.bottom[0];
+    const double* __restrict b1 = s.bottom[1];
+    const double* __restrict b2 = s.bottom[2];
+    const double* __restrict b3 = s.bottom[3];
+    const double* __restrict b4 = s.bottom[4];
+    const double* __restrict b5 = s.bottom[5];
+    const double* __restrict b6 = s.bottom[6];
+    const double* __restrict b7 = s.bottom[7];
+    const double* __restrict b8 = s.bottom[8];
+    static_assert(M::kN == 0 && M::kU == 1 && M::kV == 2 && M::kUU == 3 &&
+                      M::kUV == 4 && M::kVV == 5 && M::kW == 6 && M::kUW == 7 &&
+                      M::kVW == 8,
+                  "channel order");
+    for (int j = 0; j < n; ++j) {
+      const double m = b0[j + side] - b0[j] - t0[j + side] + t0[j];
+      const double su = b1[j + side] - b1[j] - t1[j + side] + t1[j];
+      const double sv = b2[j + side] - b2[j] - t2[j + side] + t2[j];
+      const double suu = b3[j + side] - b3[j] - t3[j + side] + t3[j];
+      const double suv = b4[j + side] - b4[j] - t4[j + side] + t4[j];
+      const double svv = b5[j + side] - b5[j] - t5[j + side] + t5[j];
+      const double sw = b6[j + side] - b6[j] - t6[j + side] + t6[j];
+      const double suw = b7[j + side] - b7[j] - t7[j + side] + t7[j];
+      const double svw = b8[j + side] - b8[j] - t8[j + side] + t8[j];
+      double nx, ny, nz, det;
+      const double sq = Plane<kPinhole>(m, su, sv, suu, suv, svv, sw, suw, svw,
+                                        f, &nx, &ny, &nz, &det);
+      const double threshold = 1e-3 * sq * 0.25;
+      const double q = m * (suu + svv);
+      const double slack = 1e-14 * q * q;
+      const double length2 = nx * nx + ny * ny + nz * nz;
+      const double clear =
+          ((det - threshold > slack) & Normalisable(length2)) ? 1.0 : 3.0;
+      const double decided = threshold - det > slack ? 2.0 : clear;
+      state[j] = m < f.min_support ? 2.0 : decided;
+      const double inverse = InverseSqrt(length2);
+      nx *= inverse;
+      ny *= inverse;
+      nz *= inverse;
+      const double facing =
+          kPinhole ? -(nx * px[j] + ny * py[j] + nz * pz[j]) : -nz;
+      const double sign = facing < 0.0 ? -1.0 : 1.0;
+      ox[j] = static_cast<float>(sign * nx);
+      oy[j] = static_cast<float>(sign * ny);
+      oz[j] = static_cast<float>(sign * nz);
+    }
+  }
+
+  // The plane of a window's moments (n = m): the normal, scaled, in n*;
+  // n^4 det in det; returns (n^2 tr)^2.
+  template <bool kPinhole>
+  static double Plane(double m, double su, double sv, double suu, double suv,
+                      double svv, double sw, double suw, double svw,
+                      const Constants& f, double* nx, double* ny, double* nz,
+                      double* det) {
+    // n^2 times the centred moments (exact: the geometric sums are).
+    const double cuu = m * suu - su * su;
+    const double cvv = m * svv - sv * sv;
+    const double cuv = m * suv - su * sv;
+    *det = cuu * cvv - cuv * cuv;  // n^4 det
+    const double cuw = m * suw - su * sw;
+    const double cvw = m * svw - sv * sw;
+    // n^2 det (a, b) and n det c, where w = a x + b y + c with
+    // x = u - u0, y = v - v0.
+    const double a = cuw * cvv - cvw * cuv;
+    const double b = cvw * cuu - cuw * cuv;
+    const double c = sw * *det - a * su - b * sv;
+    if (kPinhole) {
+      // w_scale / Z = a (u - u0) + b (v - v0) + c, u = fx X / Z + cx.
+      *nx = m * a * f.fx;
+      *ny = m * b * f.fy;
+      *nz = m * a * (f.cx - f.u0) + m * b * (f.cy - f.v0) + c;
+    } else {
+      // Z = (a (u - u0) + b (v - v0) + c) / w_scale, u = X / s + cx.
+      *nx = a;
+      *ny = b;
+      *nz = f.ortho_scale * *det;
+    }
+    return (cuu + cvv) * (cuu + cvv);
+  }
+
+  // The general window: clipped by the border, with unusable pixels or a
+  // smaller radius. The fit is that of the moments divided by n (the
+  // thesis's form) multiplied out: the same plane, without the divisions.
+  void AnyWindow(const RowInput& in, int u, int r, int stride) {
+    using M = MomentRing;
+    const int w = grid_.width, v = in.v;
+    const int bu0 = std::max(0, u - r), bu1 = std::min(w - 1, u + r) + 1;
+    // Table rows max(0, v - r) and min(h, v + r + 1).
+    const double* top = table_rows_[r_max_ - r];
+    const double* bottom = table_rows_[r_max_ + r + 1];
+    double m[M::kChannels];
+    for (int k = 0; k < M::kChannels; ++k) {
+      const double* t = top + k * stride;
+      const double* b = bottom + k * stride;
+      m[k] = b[bu1] - b[bu0] - t[bu1] + t[bu0];
+    }
+    if (m[M::kN] < min_support_[r]) return;
+    Constants f;
+    f.u0 = 0.5 * w;
+    f.v0 = 0.5 * grid_.height;
+    f.fx = camera_.fx;
+    f.fy = camera_.fy;
+    f.cx = camera_.cx;
+    f.cy = camera_.cy;
+    f.ortho_scale = -w_scale_ * camera_.pixel_size;
+    double nx, ny, nz, det;
+    const bool pinhole = camera_.IsPinhole();
+    const double sq =
+        pinhole ? Plane<true>(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7],
+                              m[8], f, &nx, &ny, &nz, &det)
+                : Plane<false>(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7],
+                               m[8], f, &nx, &ny, &nz, &det);
+    // A window whose pixels lie (nearly) on one image line fixes no plane.
+    // The thesis's test, det > 1e-3 (tr / 2)^2 on the moments divided by n,
+    // is clear here unless det is within the rounding of either form
+    // (bounded by 1e-14 q^2, see Determined); then Determined decides.
+    const double threshold = 1e-3 * sq * 0.25;
+    const double q = m[M::kN] * (m[M::kUU] + m[M::kVV]);
+    if (!(det - threshold > 1e-14 * q * q)) {
+      const double cuu = m[M::kN] * m[M::kUU] - m[M::kU] * m[M::kU];
+      const double cvv = m[M::kN] * m[M::kVV] - m[M::kV] * m[M::kV];
+      const double cuv = m[M::kN] * m[M::kUV] - m[M::kU] * m[M::kV];
+      if (!Determined(m, cuu, cvv, cuv, det)) return;
+    }
+    const double length2 = nx * nx + ny * ny + nz * nz;
+    double inverse;
+    if (Normalisable(length2)) {
+      inverse = InverseSqrt(length2);
+    } else {
+      const double length = Eigen::Vector3d(nx, ny, nz).norm();
+      if (!(length > 0.0) || !std::isfinite(length)) return;
+      inverse = 1.0 / length;
+    }
+    nx *= inverse;
+    ny *= inverse;
+    nz *= inverse;
+    // Facing the sensor: the sign of -n.X, as TowardsSensor (which sums in
+    // another order: they differ only for a window seen exactly edge on).
+    const double facing =
+        pinhole ? -(nx * in.x[u] + ny * in.y[u] + nz * in.z[u]) : -nz;
+    const double sign = facing < 0.0 ? -1.0 : 1.0;
+    const int i = grid_.Index(u, v);
+    map_.normal_cam[i] = Eigen::Vector3f(static_cast<float>(sign * nx),
+                                         static_cast<float>(sign * ny),
+                                         static_cast<float>(sign * nz));
+    map_.has_normal[i] = 1;
+  }
+
+  // The thesis's test det > 1e-3 (tr / 2)^2 on the moments divided by n,
+  // decided on the n^4 multiples (exact but for det's last rounding) unless
+  // the divided form's rounding, bounded by slack, could tip it; then in
+  // that form itself. slack <= 60 eps q^2 with q = n (sum u^2 + sum v^2),
+  // so det - threshold > 1e-14 q^2 needs no call.
+  static bool Determined(const double m[], double cuu, double cvv, double cuv,
+                         double det) {
+    using M = MomentRing;
+    const double n = m[M::kN];
+    const double threshold = 1e-3 * (cuu + cvv) * (cuu + cvv) * 0.25;
+    constexpr double kEps = 1.2e-16;
+    const double su = m[M::kU], sv = m[M::kV];
+    const double e_uu = 8 * kEps * (std::abs(n * m[M::kUU]) + su * su);
+    const double e_vv = 8 * kEps * (std::abs(n * m[M::kVV]) + sv * sv);
+    const double e_uv =
+        8 * kEps * (std::abs(n * m[M::kUV]) + std::abs(su * sv));
+    const double slack =
+        e_uu * std::abs(cvv) + e_vv * std::abs(cuu) + 2 * e_uv * std::abs(cuv) +
+        0.5e-3 * std::abs(cuu + cvv) * (e_uu + e_vv) +
+        16 * kEps * (std::abs(cuu * cvv) + cuv * cuv + threshold);
+    if (det - threshold > slack) return true;
+    if (threshold - det > slack) return false;
+    const double mu = m[M::kU] / n, mv = m[M::kV] / n;
+    const double duu = m[M::kUU] / n - mu * mu;
+    const double duv = m[M::kUV] / n - mu * mv;
+    const double dvv = m[M::kVV] / n - mv * mv;
+    const double d = duu * dvv - duv * duv;
+    return d > 1e-3 * (duu + dvv) * (duu + dvv) * 0.25;
+  }
+
+  const PointGrid& grid_;
+  const Camera& camera_;
+  double w_scale_;
+  NormalMap& map_;
+  int r_max_;
+  double full_count_ = 0;
+  double full_variance_ = 0;
+  // Per column of a run, see RunOfWindows (state is a double, as the loops
+  // that set it vectorise only in one width).
+  std::vector<double> state_;
+  std::vector<uint8_t> run_, rest_;        // see Row
+  std::vector<float> normal_;              // x, y, z of a run
+  std::vector<const double*> table_rows_;  // see Row
+  std::vector<int> min_support_;           // per radius
+};
 
 void GradientNormals(const PointGrid& grid, const std::vector<uint8_t>& usable,
                      NormalMap& map) {
@@ -215,31 +715,74 @@ std::vector<NormalMap> EstimateNormals(const PointGrid& grid,
                                        const std::vector<int>& windows) {
   options.Check();
   const size_t n = grid.valid.size();
-  std::vector<uint8_t> usable(n);
-  for (size_t i = 0; i < n; ++i) usable[i] = grid.valid[i] && !jumps.is_jump[i];
-  // The moment tables do not depend on the window: build them once.
-  const double w_scale = DepthScale(grid, usable);
-  std::unique_ptr<MomentTables> tables;
-  if (options.method == NormalMethod::kLeastSquares && w_scale > 0.0) {
-    tables = std::make_unique<MomentTables>(grid, usable, 0.5 * grid.width,
-                                            0.5 * grid.height, w_scale);
+  std::vector<NormalOptions> at(windows.size(), options);
+  int r_max = 0;
+  for (size_t k = 0; k < windows.size(); ++k) {
+    at[k].window = windows[k];
+    at[k].Check();
+    r_max = std::max(r_max, windows[k] / 2);
   }
-  std::vector<NormalMap> maps;
-  for (int window : windows) {
-    NormalOptions at = options;
-    at.window = window;
-    at.Check();
-    NormalMap map;
+  std::vector<NormalMap> maps(windows.size());
+  for (NormalMap& map : maps) {
     map.width = grid.width;
     map.height = grid.height;
-    map.normal_cam.assign(n, Eigen::Vector3f::Zero());
+    // Zeroed as floats (a Vector3f is three packed floats): the assign
+    // loop is slower than memset.
+    static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "packed");
+    map.normal_cam.resize(n);
+    if (n > 0) std::memset(map.normal_cam[0].data(), 0, 3 * n * sizeof(float));
     map.has_normal.assign(n, 0);
-    if (options.method == NormalMethod::kGradient) {
-      GradientNormals(grid, usable, map);
-    } else if (tables) {
-      LeastSquaresNormals(grid, jumps, usable, *tables, w_scale, at, map);
+  }
+  if (maps.empty() || n == 0) return maps;
+  if (options.method == NormalMethod::kGradient) {
+    std::vector<uint8_t> usable(n);
+    for (size_t i = 0; i < n; ++i)
+      usable[i] = grid.valid[i] && !jumps.is_jump[i];
+    for (NormalMap& map : maps) GradientNormals(grid, usable, map);
+    return maps;
+  }
+  const double w_scale = DepthScale(grid, jumps);
+  if (!(w_scale > 0.0)) return maps;  // no usable pixel
+  const int w = grid.width, h = grid.height;
+  MomentRing ring(grid, r_max, w_scale);
+  JumpDistance distance(jumps, r_max + 1);
+  std::vector<WindowFit> fits;
+  for (size_t k = 0; k < maps.size(); ++k) {
+    fits.emplace_back(grid, at[k], w_scale, maps[k]);
+  }
+  // Usable pixels of a ring of rows: the table is built r_max + 1 rows
+  // ahead of the row fitted.
+  const int usable_rows = r_max + 2;
+  std::vector<uint8_t> usable(static_cast<size_t>(usable_rows) * w);
+  auto usable_row = [&](int v) {
+    return &usable[static_cast<size_t>(v % usable_rows) * w];
+  };
+  std::vector<double> points(3 * static_cast<size_t>(w));
+  int built = 0;  // table rows built (row 0 is all zero)
+  for (int v = 0; v < h; ++v) {
+    for (; built < std::min(h, v + r_max + 1); ++built) {
+      const size_t first = static_cast<size_t>(built) * w;
+      uint8_t* row = usable_row(built);
+      for (int u = 0; u < w; ++u) {
+        row[u] = grid.valid[first + u] != 0 && jumps.is_jump[first + u] == 0;
+      }
+      ring.Build(built + 1, row);
     }
-    maps.push_back(std::move(map));
+    RowInput in;
+    in.v = v;
+    in.usable = usable_row(v);
+    in.jump_distance = distance.Row(v);
+    const Eigen::Vector3d* p = &grid.point_cam[grid.Index(0, v)];
+    double* px = points.data();
+    for (int u = 0; u < w; ++u) {
+      px[u] = p[u].x();
+      px[w + u] = p[u].y();
+      px[2 * w + u] = p[u].z();
+    }
+    in.x = px;
+    in.y = px + w;
+    in.z = px + 2 * w;
+    for (WindowFit& fit : fits) fit.Row(in, ring);
   }
   return maps;
 }

@@ -2,11 +2,74 @@
 // across a pixel, and roof pixels next to jumps removed (figure 3.7).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
+#include <vector>
 
+#include "edges/simd_clones.h"
 #include "rangebrep/edges.h"
 
 namespace rangebrep {
+namespace {
+
+// acos(x) in degrees for x in [-1, 1], within 1.2e-6 degrees before the
+// rounding to float (Abramowitz & Stegun 4.4.46: acos |x| =
+// sqrt(1 - |x|) P(|x|) + e, |e| <= 2e-8 rad; libm's acosf in float is within
+// 1.8e-5 degrees). Plain arithmetic, so a row of it vectorises: acosf per
+// pixel was a third of the stage.
+inline float AcosDegrees(float x) {
+  const double t = std::abs(static_cast<double>(x));
+  double p = -0.0012624911;
+  p = p * t + 0.0066700901;
+  p = p * t - 0.0170881256;
+  p = p * t + 0.0308918810;
+  p = p * t - 0.0501743046;
+  p = p * t + 0.0889789874;
+  p = p * t - 0.2145988016;
+  p = p * t + 1.5707963050;
+  const double y = 1.0 - t;
+  // sqrt(y) = y / sqrt(y): a bit-pattern estimate of 1 / sqrt(y) and three
+  // Newton steps (0 for y = 0).
+  uint64_t bits;
+  std::memcpy(&bits, &y, sizeof bits);
+  bits = 0x5fe6eb50c7b537a9ull - (bits >> 1);
+  double r;
+  std::memcpy(&r, &bits, sizeof r);
+  const double half = 0.5 * y;
+  r *= 1.5 - half * r * r;
+  r *= 1.5 - half * r * r;
+  r *= 1.5 - half * r * r;
+  // acos x = pi - acos |x| for x < 0 (selects of constants vectorise).
+  const bool negative = x < 0.0f;
+  const double base = negative ? M_PI : 0.0, sign = negative ? -1.0 : 1.0;
+  return static_cast<float>((base + sign * (y * r * p)) * (180.0 / M_PI));
+}
+
+RANGEBREP_SIMD_CLONES void AcosDegreesRow(const float* __restrict x, int n,
+                                          float* __restrict degrees) {
+  for (int u = 0; u < n; ++u) degrees[u] = AcosDegrees(x[u]);
+}
+
+// Eigen's Vector3f dot, in its order: x0 y0 + (x1 y1 + x2 y2).
+inline float Dot(const float* a, const float* b) {
+  return a[0] * b[0] + (a[1] * b[1] + a[2] * b[2]);
+}
+
+// min_dot[u] = min(min_dot[u], a[u] . b[u]) (std::min's order) for rows
+// of normal components x, y, z stride apart.
+RANGEBREP_SIMD_CLONES void MinDotAcross(const float* __restrict a,
+                                        const float* __restrict b, int stride,
+                                        int n, float* __restrict min_dot) {
+  const float *ax = a, *ay = a + stride, *az = a + 2 * stride;
+  const float *bx = b, *by = b + stride, *bz = b + 2 * stride;
+  for (int u = 0; u < n; ++u) {
+    const float d = ax[u] * bx[u] + (ay[u] * by[u] + az[u] * bz[u]);
+    min_dot[u] = d < min_dot[u] ? d : min_dot[u];
+  }
+}
+
+}  // namespace
 
 void RoofEdgeOptions::Check() const {
   if (radius < 0 || radius > 50) {
@@ -37,56 +100,122 @@ RoofEdgeMap DetectRoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
   map.magnitude_deg.assign(n, 0.0f);
   map.is_roof_raw.assign(n, 0);
   map.is_roof.assign(n, 0);
+  if (n == 0) return map;
   const float cos_threshold =
       static_cast<float>(std::cos(options.angle_deg * M_PI / 180.0));
-
-  for (int v = 0; v < h; ++v) {
+  const uint8_t* has = normals.has_normal.data();
+  // Eigen::Vector3f is three packed floats.
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "packed");
+  const float* normal = normals.normal_cam.data()->data();
+  // Rows of normal components (0 where there is none) with r empty columns
+  // either side, and the same for has_normal, for a ring of the 2 r + 1
+  // rows a row's comparisons reach (empty beyond the image). For pixels
+  // whose eight neighbours all have normals (most) the comparisons are then
+  // a row at a time in loops that vectorise.
+  const int padded = w + 2 * r, ring_rows = 2 * r + 1;
+  std::vector<float> components(static_cast<size_t>(ring_rows) * 3 * padded);
+  std::vector<uint8_t> presence(static_cast<size_t>(ring_rows) * padded);
+  auto slot = [&](int vv) {
+    return static_cast<size_t>((vv + ring_rows) % ring_rows);
+  };
+  auto load_row = [&](int vv) {
+    float* x = &components[slot(vv) * 3 * padded];
+    uint8_t* present = &presence[slot(vv) * padded];
+    std::fill(x, x + 3 * padded, 0.0f);
+    std::fill(present, present + padded, 0);
+    if (vv < 0 || vv >= h) return;
+    x += r;
+    present += r;
+    float* y = x + padded;
+    float* z = y + padded;
+    const size_t first = static_cast<size_t>(vv) * w;
+    const float* n = normal + 3 * first;
     for (int u = 0; u < w; ++u) {
-      const int i = v * w + u;
-      if (!normals.has_normal[i]) continue;
-      float min_dot = 1.0f;
-      auto normal_at = [&](int uu, int vv) -> const Eigen::Vector3f* {
-        if (uu < 0 || vv < 0 || uu >= w || vv >= h) return nullptr;
-        const int j = vv * w + uu;
-        return normals.has_normal[j] ? &normals.normal_cam[j] : nullptr;
-      };
-      for (const auto& o : offsets) {
-        const Eigen::Vector3f* a = normal_at(u - o[0], v - o[1]);
-        const Eigen::Vector3f* b = normal_at(u + o[0], v + o[1]);
-        const Eigen::Vector3f& c = normals.normal_cam[i];
-        // Across the pixel when both sides have normals, else against it.
-        if (a && b) {
-          min_dot = std::min(min_dot, a->dot(*b));
-        } else if (a || b) {
-          min_dot = std::min(min_dot, (a ? a : b)->dot(c));
-        }
-      }
-      map.magnitude_deg[i] = static_cast<float>(
-          std::acos(std::clamp(min_dot, -1.0f, 1.0f)) * 180.0 / M_PI);
-      map.is_roof_raw[i] = min_dot < cos_threshold;
+      if (!has[first + u]) continue;  // stays 0
+      x[u] = n[3 * u];
+      y[u] = n[3 * u + 1];
+      z[u] = n[3 * u + 2];
+      present[u] = 1;
     }
-  }
-
-  // A jump pixel within the clearance means the normal discontinuity is the
-  // jump's own (background behind an object), not a roof.
-  const int c = options.jump_clearance;
+  };
+  for (int vv = -r; vv < r; ++vv) load_row(vv);
+  int steps[4];  // the offsets as index steps
+  for (int k = 0; k < 4; ++k) steps[k] = offsets[k][1] * w + offsets[k][0];
+  std::vector<float> row_dot(w), across(w);
+  std::vector<uint8_t> all_present(w);
   for (int v = 0; v < h; ++v) {
+    load_row(v + r);
+    // Across every pixel, as if both neighbours had normals.
+    std::fill(across.begin(), across.end(), 1.0f);
+    std::fill(all_present.begin(), all_present.end(), 1);
+    for (const auto& o : offsets) {
+      const size_t a = slot(v - o[1]) * 3 * padded + r - o[0];
+      const size_t b = slot(v + o[1]) * 3 * padded + r + o[0];
+      MinDotAcross(&components[a], &components[b], padded, w, across.data());
+      const uint8_t* pa = &presence[slot(v - o[1]) * padded + r - o[0]];
+      const uint8_t* pb = &presence[slot(v + o[1]) * padded + r + o[0]];
+      uint8_t* all = all_present.data();
+      for (int u = 0; u < w; ++u) all[u] &= pa[u] & pb[u];
+    }
+    float* dot_row = row_dot.data();
+    uint8_t* raw = &map.is_roof_raw[static_cast<size_t>(v) * w];
     for (int u = 0; u < w; ++u) {
       const int i = v * w + u;
-      if (!map.is_roof_raw[i]) continue;
-      bool near_jump = false;
-      for (int dv = -c; dv <= c && !near_jump; ++dv) {
-        for (int du = -c; du <= c; ++du) {
-          const int uu = u + du, vv = v + dv;
-          if (uu < 0 || vv < 0 || uu >= w || vv >= h) continue;
-          if (jumps.is_jump[vv * w + uu]) {
-            near_jump = true;
-            break;
+      dot_row[u] = 1.0f;  // acos 1 = 0 where there is no normal
+      if (!has[i]) continue;
+      float min_dot;
+      if (all_present[u]) {
+        min_dot = across[u];
+      } else {
+        // Across the pixel when both sides have normals, else against it.
+        const float* c = normal + 3 * i;
+        min_dot = 1.0f;
+        const bool inside = v >= r && v + r < h && u >= r && u + r < w;
+        for (int k = 0; k < 4; ++k) {
+          const int du = offsets[k][0], dv = offsets[k][1];
+          const bool a_inside = inside || (u - du >= 0 && u - du < w &&
+                                           v - dv >= 0 && v - dv < h);
+          const bool b_inside = inside || (u + du >= 0 && u + du < w &&
+                                           v + dv >= 0 && v + dv < h);
+          const int ja = i - steps[k], jb = i + steps[k];
+          const bool has_a = a_inside && has[ja], has_b = b_inside && has[jb];
+          if (has_a && has_b) {
+            min_dot = std::min(min_dot, Dot(normal + 3 * ja, normal + 3 * jb));
+          } else if (has_a) {
+            min_dot = std::min(min_dot, Dot(normal + 3 * ja, c));
+          } else if (has_b) {
+            min_dot = std::min(min_dot, Dot(normal + 3 * jb, c));
           }
         }
       }
-      map.is_roof[i] = !near_jump;
+      dot_row[u] = std::clamp(min_dot, -1.0f, 1.0f);
+      raw[u] = min_dot < cos_threshold;
     }
+    float* magnitude = &map.magnitude_deg[static_cast<size_t>(v) * w];
+    AcosDegreesRow(dot_row, w, magnitude);
+  }
+
+  // A jump pixel within the clearance means the normal discontinuity is the
+  // jump's own (background behind an object), not a roof. The jump map
+  // dilated by the clearance, a row at a time: rows, then columns.
+  const int c = options.jump_clearance;
+  std::vector<uint8_t> column_any(w + 2 * c, 0);  // c zeros either side
+  std::vector<uint8_t> near(w);
+  for (int v = 0; v < h; ++v) {
+    const uint8_t* raw = &map.is_roof_raw[static_cast<size_t>(v) * w];
+    uint8_t* roof = &map.is_roof[static_cast<size_t>(v) * w];
+    if (std::find(raw, raw + w, 1) == raw + w) continue;
+    uint8_t* any = column_any.data() + c;
+    std::fill(any, any + w, 0);
+    for (int vv = std::max(0, v - c); vv <= std::min(h - 1, v + c); ++vv) {
+      const uint8_t* jump = &jumps.is_jump[static_cast<size_t>(vv) * w];
+      for (int u = 0; u < w; ++u) any[u] |= jump[u];
+    }
+    std::fill(near.begin(), near.end(), 0);
+    for (int du = -c; du <= c; ++du) {
+      for (int u = 0; u < w; ++u) near[u] |= any[u + du];
+    }
+    for (int u = 0; u < w; ++u) roof[u] = raw[u] & !near[u];
   }
   return map;
 }
