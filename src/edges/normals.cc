@@ -15,11 +15,14 @@
 #include <stdexcept>
 #include <vector>
 
+#include "edges/fast_math.h"
 #include "edges/simd_clones.h"
 #include "rangebrep/edges.h"
 
 namespace rangebrep {
 namespace {
+
+using edges_internal::InverseSqrt;
 
 // Turns n to face the sensor from point_cam.
 Eigen::Vector3d TowardsSensor(const Eigen::Vector3d& n,
@@ -27,22 +30,6 @@ Eigen::Vector3d TowardsSensor(const Eigen::Vector3d& n,
                               const Camera& camera) {
   const double facing = camera.IsPinhole() ? -n.dot(point_cam) : -n.z();
   return facing < 0.0 ? -n : n;
-}
-
-// 1 / sqrt(x) for a normal x > 0 to a few ulps: a bit-pattern estimate and
-// three Newton steps. Plain arithmetic, so loops of it vectorise (sqrt and
-// division do not, and are slow) and it is the same on every machine.
-inline double InverseSqrt(double x) {
-  uint64_t bits;
-  std::memcpy(&bits, &x, sizeof bits);
-  bits = 0x5fe6eb50c7b537a9ull - (bits >> 1);
-  double y;
-  std::memcpy(&y, &bits, sizeof y);
-  const double half = 0.5 * x;
-  y *= 1.5 - half * y * y;
-  y *= 1.5 - half * y * y;
-  y *= 1.5 - half * y * y;
-  return y;
 }
 
 // Whether InverseSqrt may be used for a squared length (else the length

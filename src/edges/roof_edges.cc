@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "edges/fast_math.h"
 #include "edges/simd_clones.h"
 #include "rangebrep/edges.h"
 
@@ -29,17 +30,8 @@ inline float AcosDegrees(float x) {
   p = p * t - 0.2145988016;
   p = p * t + 1.5707963050;
   const double y = 1.0 - t;
-  // sqrt(y) = y / sqrt(y): a bit-pattern estimate of 1 / sqrt(y) and three
-  // Newton steps (0 for y = 0).
-  uint64_t bits;
-  std::memcpy(&bits, &y, sizeof bits);
-  bits = 0x5fe6eb50c7b537a9ull - (bits >> 1);
-  double r;
-  std::memcpy(&r, &bits, sizeof r);
-  const double half = 0.5 * y;
-  r *= 1.5 - half * r * r;
-  r *= 1.5 - half * r * r;
-  r *= 1.5 - half * r * r;
+  // sqrt(y) = y / sqrt(y) (0 for y = 0).
+  const double r = edges_internal::InverseSqrt(y);
   // acos x = pi - acos |x| for x < 0 (selects of constants vectorise).
   const bool negative = x < 0.0f;
   const double base = negative ? M_PI : 0.0, sign = negative ? -1.0 : 1.0;
