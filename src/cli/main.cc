@@ -6,7 +6,20 @@
 #include "cli/commands.h"
 #include "rangebrep/errors.h"
 
+#if defined(__linux__)
+#include <malloc.h>  // mallopt (glibc)
+#endif
+
 int main(int argc, char** argv) {
+  // Keep freed image-sized buffers in the heap instead of handing them back
+  // to the kernel: every stage returns fresh maps of a few MB, and with
+  // glibc's defaults each is mmap'd and unmapped per call, so every image
+  // paid ~1,700 page faults (two thirds of the normals' time). The library
+  // API returns results by value, so reuse has to happen in the allocator.
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
   CLI::App app{
       "rangebrep: exact boundary representations of polyhedral objects from "
       "range images"};

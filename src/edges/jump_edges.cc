@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "edges/simd_clones.h"
 #include "rangebrep/edges.h"
 
 #if defined(__SSE2__)
@@ -98,6 +99,28 @@ void Magnitudes(const double* gu, const double* gv, int n, float* magnitude) {
   }
 }
 
+// A row's validity and depths (0 where not valid), in a loop that
+// vectorises.
+RANGEBREP_SIMD_CLONES void LoadRow(const Eigen::Vector3d* __restrict points,
+                                   const uint8_t* __restrict valid, int n,
+                                   double* __restrict z,
+                                   uint8_t* __restrict ok) {
+  const double* p = points[0].data();
+  for (int u = 0; u < n; ++u) {
+    const bool measured = valid[u] != 0;
+    const double depth = p[3 * u + 2];
+    ok[u] = measured;
+    z[u] = measured ? depth : 0.0;
+  }
+}
+
+// all[u] = ok[u] & ok[u + 1] & ok[u + 2]: whether the three pixels around
+// u + 1 are valid (restrict, so it vectorises).
+RANGEBREP_SIMD_CLONES void AllThree(const uint8_t* __restrict ok, int n,
+                                    uint8_t* __restrict all) {
+  for (int u = 0; u < n; ++u) all[u] = ok[u] & ok[u + 1] & ok[u + 2];
+}
+
 // A pixel whose gradient passes the footprint and noise floor, with its
 // Sobel components (the aside test needs the direction).
 struct Candidate {
@@ -168,18 +191,14 @@ JumpEdgeMap DetectJumpEdges(const PointGrid& grid,
       std::fill(ok - 1, ok + w + 1, 0);
       std::fill(z - 1, z + w + 1, 0.0);
     } else {
-      const Eigen::Vector3d* points = &grid.point_cam[grid.Index(0, r)];
-      const uint8_t* valid = &grid.valid[grid.Index(0, r)];
-      for (int u = 0; u < w; ++u) {
-        ok[u] = valid[u] != 0;
-        z[u] = ok[u] ? points[u].z() : 0.0;  // (read only by fix-ups)
-      }
+      // (z where not ok is read only by fix-ups)
+      LoadRow(&grid.point_cam[grid.Index(0, r)], &grid.valid[grid.Index(0, r)],
+              w, z, ok);
       noise.AddRow(r, z, ok, w);
     }
     Row(&smooth_rows[slot(r) * w], w) =
         (ConstRow(z - 1, w) + 2 * ConstRow(z, w)) + ConstRow(z + 1, w);
-    uint8_t* ok3 = &ok3_rows[slot(r) * w];
-    for (int u = 0; u < w; ++u) ok3[u] = ok[u - 1] & ok[u] & ok[u + 1];
+    AllThree(ok - 1, w, &ok3_rows[slot(r) * w]);
   };
   load_row(-1);
   load_row(0);

@@ -38,6 +38,56 @@ inline bool Normalisable(double length2) {
   return (length2 > 1e-290) & (length2 < 1e290);
 }
 
+// w[u] of the fit (0 where unusable) from the row's points: Z, or 1 / Z for
+// a pinhole camera (see MomentRing::Build). A loop that vectorises.
+RANGEBREP_SIMD_CLONES void FitValues(const Eigen::Vector3d* __restrict points,
+                                     const uint8_t* __restrict usable, int n,
+                                     bool pinhole, double scale,
+                                     double* __restrict w) {
+  const double* p = points[0].data();
+  if (pinhole) {
+    for (int u = 0; u < n; ++u) {
+      const double z = usable[u] ? p[3 * u + 2] : 1.0;
+      w[u] = usable[u] ? (1.0 / z) * scale : 0.0;
+    }
+  } else {
+    for (int u = 0; u < n; ++u) w[u] = usable[u] ? p[3 * u + 2] * scale : 0.0;
+  }
+}
+
+// The usable pixels of a row (measured, not a jump edge).
+RANGEBREP_SIMD_CLONES void UsableRow(const uint8_t* __restrict valid,
+                                     const uint8_t* __restrict jump, int n,
+                                     uint8_t* __restrict usable) {
+  for (int u = 0; u < n; ++u) usable[u] = (valid[u] != 0) & (jump[u] == 0);
+}
+
+// A row of points as x, y and z rows, n apart.
+RANGEBREP_SIMD_CLONES void SplitPoints(const Eigen::Vector3d* __restrict points,
+                                       int n, double* __restrict xyz) {
+  const double* p = points[0].data();
+  for (int u = 0; u < n; ++u) {
+    xyz[u] = p[3 * u];
+    xyz[n + u] = p[3 * u + 1];
+    xyz[2 * n + u] = p[3 * u + 2];
+  }
+}
+
+// v = y n, uv = y u, vv = y^2 n: the row's running sums of y, x y and y^2
+// from those of 1 and x.
+RANGEBREP_SIMD_CLONES void ScaleRows(const double* __restrict n,
+                                     const double* __restrict u, int count,
+                                     double y, double* __restrict v,
+                                     double* __restrict uv,
+                                     double* __restrict vv) {
+  const double yy = y * y;
+  for (int k = 0; k < count; ++k) {
+    v[k] = y * n[k];
+    uv[k] = y * u[k];
+    vv[k] = yy * n[k];
+  }
+}
+
 // sum[k] = above[k] + sum[k], as a whole table adds a row's running sums to
 // the row above.
 RANGEBREP_SIMD_CLONES void AddRow(const double* __restrict above, int n,
@@ -59,7 +109,6 @@ class MomentRing {
         row_size_(grid.width + 1),
         rows_(2 * reach + 2),
         sums_(static_cast<size_t>(rows_) * kChannels * row_size_, 0.0),
-        z_(grid.width),
         w_(grid.width) {}
 
   // Adds table row t (the sums over image rows < t), from image row t - 1
@@ -67,19 +116,10 @@ class MomentRing {
   void Build(int t, const uint8_t* usable) {
     const int width = grid_.width;
     const int v = t - 1;
-    const Eigen::Vector3d* points = &grid_.point_cam[grid_.Index(0, v)];
-    for (int u = 0; u < width; ++u) z_[u] = points[u].z();
     // A plane is linear in the image in Z (orthographic) or 1/Z (pinhole:
     // n.X + d = 0 with X = Z ((u - cx) / fx, ...) ).
-    if (grid_.camera.IsPinhole()) {
-      for (int u = 0; u < width; ++u) {
-        w_[u] = usable[u] ? (1.0 / z_[u]) * w_scale_ : 0.0;
-      }
-    } else {
-      for (int u = 0; u < width; ++u) {
-        w_[u] = usable[u] ? z_[u] * w_scale_ : 0.0;
-      }
-    }
+    FitValues(&grid_.point_cam[grid_.Index(0, v)], usable, width,
+              grid_.camera.IsPinhole(), w_scale_, w_.data());
     double* out[kChannels];
     const double* above[kChannels];
     for (int c = 0; c < kChannels; ++c) {
@@ -87,25 +127,31 @@ class MomentRing {
       above[c] = Channel(t - 1, c);
     }
     // The row's running sums over its usable pixels, then the row above
-    // added to them, as a whole table does.
+    // added to them, as a whole table does. The sums of y, x y and y^2 are
+    // y, y and y^2 times those of 1 and x (exact: all are multiples of
+    // 1/4, far below 2^53), a row at a time after the running sums.
     const double u0 = 0.5 * width, y = v - 0.5 * grid_.height;
-    double row[kChannels] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    double n = 0, su = 0, suu = 0, sw = 0, suw = 0, svw = 0;
     for (int c = 0; c < kChannels; ++c) out[c][0] = 0.0;
     for (int u = 0; u < width; ++u) {
       const double x = u - u0, w = w_[u];
       if (usable[u]) {
-        row[kN] += 1;
-        row[kU] += x;
-        row[kV] += y;
-        row[kUU] += x * x;
-        row[kUV] += x * y;
-        row[kVV] += y * y;
-        row[kW] += w;
-        row[kUW] += x * w;
-        row[kVW] += y * w;
+        n += 1;
+        su += x;
+        suu += x * x;
+        sw += w;
+        suw += x * w;
+        svw += y * w;
       }
-      for (int c = 0; c < kChannels; ++c) out[c][u + 1] = row[c];
+      out[kN][u + 1] = n;
+      out[kU][u + 1] = su;
+      out[kUU][u + 1] = suu;
+      out[kW][u + 1] = sw;
+      out[kUW][u + 1] = suw;
+      out[kVW][u + 1] = svw;
     }
+    ScaleRows(out[kN] + 1, out[kU] + 1, width, y, out[kV] + 1, out[kUV] + 1,
+              out[kVV] + 1);
     // The channels of a table row are contiguous (entry 0 of each is 0).
     AddRow(above[0], kChannels * row_size_, out[0]);
   }
@@ -127,7 +173,7 @@ class MomentRing {
   int row_size_;
   int rows_;
   std::vector<double> sums_;
-  std::vector<double> z_, w_;
+  std::vector<double> w_;
 };
 
 // Chebyshev distance from each pixel to the nearest jump pixel, capped at
@@ -265,6 +311,14 @@ class WindowFit {
                             ? std::min(options.min_support, side * side)
                             : (side * side + 1) / 2;
     }
+    any_constants_ = Constants{};
+    any_constants_.u0 = 0.5 * grid.width;
+    any_constants_.v0 = 0.5 * grid.height;
+    any_constants_.fx = camera_.fx;
+    any_constants_.fy = camera_.fy;
+    any_constants_.cx = camera_.cx;
+    any_constants_.cy = camera_.cy;
+    any_constants_.ortho_scale = -w_scale_ * camera_.pixel_size;
     const double side = 2 * r_max_ + 1;
     full_count_ = side * side;
     // A full window's centred second moments: var(u) = var(v) =
@@ -566,14 +620,7 @@ class WindowFit {
       m[k] = b[bu1] - b[bu0] - t[bu1] + t[bu0];
     }
     if (m[M::kN] < min_support_[r]) return;
-    Constants f;
-    f.u0 = 0.5 * w;
-    f.v0 = 0.5 * grid_.height;
-    f.fx = camera_.fx;
-    f.fy = camera_.fy;
-    f.cx = camera_.cx;
-    f.cy = camera_.cy;
-    f.ortho_scale = -w_scale_ * camera_.pixel_size;
+    const Constants& f = any_constants_;
     double nx, ny, nz, det;
     const bool pinhole = camera_.IsPinhole();
     const double sq =
@@ -654,6 +701,7 @@ class WindowFit {
   int r_max_;
   double full_count_ = 0;
   double full_variance_ = 0;
+  Constants any_constants_;  // AnyWindow's (those of every row)
   // Per column of a run, see RunOfWindows (state is a double, as the loops
   // that set it vectorise only in one width).
   std::vector<double> state_;
@@ -750,22 +798,15 @@ std::vector<NormalMap> EstimateNormals(const PointGrid& grid,
     for (; built < std::min(h, v + r_max + 1); ++built) {
       const size_t first = static_cast<size_t>(built) * w;
       uint8_t* row = usable_row(built);
-      for (int u = 0; u < w; ++u) {
-        row[u] = grid.valid[first + u] != 0 && jumps.is_jump[first + u] == 0;
-      }
+      UsableRow(&grid.valid[first], &jumps.is_jump[first], w, row);
       ring.Build(built + 1, row);
     }
     RowInput in;
     in.v = v;
     in.usable = usable_row(v);
     in.jump_distance = distance.Row(v);
-    const Eigen::Vector3d* p = &grid.point_cam[grid.Index(0, v)];
     double* px = points.data();
-    for (int u = 0; u < w; ++u) {
-      px[u] = p[u].x();
-      px[w + u] = p[u].y();
-      px[2 * w + u] = p[u].z();
-    }
+    SplitPoints(&grid.point_cam[grid.Index(0, v)], w, px);
     in.x = px;
     in.y = px + w;
     in.z = px + 2 * w;

@@ -61,6 +61,74 @@ RANGEBREP_SIMD_CLONES void MinDotAcross(const float* __restrict a,
   }
 }
 
+// Row vv of normals (x, y, z, stride apart, 0 where there is none) and of
+// has_normal into the padded ring rows at x and present: r empty columns
+// either side. Selects rather than branches, so it vectorises.
+RANGEBREP_SIMD_CLONES void SplitRow(const float* __restrict normal,
+                                    const uint8_t* __restrict has, int w, int r,
+                                    int stride, float* __restrict x,
+                                    uint8_t* __restrict present) {
+  float* y = x + stride;
+  float* z = y + stride;
+  for (int k = 0; k < r; ++k) {
+    x[k] = y[k] = z[k] = 0.0f;
+    x[r + w + k] = y[r + w + k] = z[r + w + k] = 0.0f;
+    present[k] = present[r + w + k] = 0;
+  }
+  x += r, y += r, z += r, present += r;
+  // Two loops: GCC vectorises each, not the two in one.
+  for (int u = 0; u < w; ++u) {
+    x[u] = normal[3 * u];
+    y[u] = normal[3 * u + 1];
+    z[u] = normal[3 * u + 2];
+  }
+  for (int u = 0; u < w; ++u) {
+    const bool h = has[u] != 0;
+    x[u] = h ? x[u] : 0.0f;
+    y[u] = h ? y[u] : 0.0f;
+    z[u] = h ? z[u] : 0.0f;
+    present[u] = h;
+  }
+}
+
+// The pixels whose eight neighbours all have normals (all_present, most)
+// from the row's smallest dot product across; alone[u] (in place of
+// all_present) marks the pixels with a normal left to do one by one.
+RANGEBREP_SIMD_CLONES void DecideRow(const float* __restrict across,
+                                     const uint8_t* __restrict has,
+                                     float cos_threshold, int n,
+                                     uint8_t* __restrict all_present,
+                                     float* __restrict dot_row,
+                                     uint8_t* __restrict raw) {
+  for (int u = 0; u < n; ++u) {
+    const bool h = has[u] != 0, all = all_present[u] != 0;
+    const float d = across[u];
+    const float clamped = d < -1.0f ? -1.0f : (d > 1.0f ? 1.0f : d);
+    // acos 1 = 0 where there is no normal.
+    dot_row[u] = (h & all) ? clamped : 1.0f;
+    raw[u] = (h & all) & (d < cos_threshold);
+    all_present[u] = h & !all;
+  }
+}
+
+// The first u in [from, to) with flag[u] != 0, else to; eight at a time
+// over runs of 0.
+inline int NextSet(const uint8_t* flag, int from, int to) {
+  int u = from;
+  for (; u < to && (u & 7) != 0; ++u) {
+    if (flag[u]) return u;
+  }
+  for (; u + 8 <= to; u += 8) {
+    uint64_t word;
+    std::memcpy(&word, flag + u, sizeof word);
+    if (word != 0) break;
+  }
+  for (; u < to; ++u) {
+    if (flag[u]) return u;
+  }
+  return to;
+}
+
 }  // namespace
 
 void RoofEdgeOptions::Check() const {
@@ -113,22 +181,13 @@ RoofEdgeMap DetectRoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
   auto load_row = [&](int vv) {
     float* x = &components[slot(vv) * 3 * padded];
     uint8_t* present = &presence[slot(vv) * padded];
-    std::fill(x, x + 3 * padded, 0.0f);
-    std::fill(present, present + padded, 0);
-    if (vv < 0 || vv >= h) return;
-    x += r;
-    present += r;
-    float* y = x + padded;
-    float* z = y + padded;
-    const size_t first = static_cast<size_t>(vv) * w;
-    const float* n = normal + 3 * first;
-    for (int u = 0; u < w; ++u) {
-      if (!has[first + u]) continue;  // stays 0
-      x[u] = n[3 * u];
-      y[u] = n[3 * u + 1];
-      z[u] = n[3 * u + 2];
-      present[u] = 1;
+    if (vv < 0 || vv >= h) {
+      std::fill(x, x + 3 * padded, 0.0f);
+      std::fill(present, present + padded, 0);
+      return;
     }
+    const size_t first = static_cast<size_t>(vv) * w;
+    SplitRow(normal + 3 * first, has + first, w, r, padded, x, present);
   };
   for (int vv = -r; vv < r; ++vv) load_row(vv);
   int steps[4];  // the offsets as index steps
@@ -151,33 +210,29 @@ RoofEdgeMap DetectRoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
     }
     float* dot_row = row_dot.data();
     uint8_t* raw = &map.is_roof_raw[static_cast<size_t>(v) * w];
-    for (int u = 0; u < w; ++u) {
+    const uint8_t* has_row = has + static_cast<size_t>(v) * w;
+    uint8_t* alone = all_present.data();  // now: has a normal, not all do
+    DecideRow(across.data(), has_row, cos_threshold, w, alone, dot_row, raw);
+    for (int u = NextSet(alone, 0, w); u < w; u = NextSet(alone, u + 1, w)) {
+      // Across the pixel when both sides have normals, else against it.
       const int i = v * w + u;
-      dot_row[u] = 1.0f;  // acos 1 = 0 where there is no normal
-      if (!has[i]) continue;
-      float min_dot;
-      if (all_present[u]) {
-        min_dot = across[u];
-      } else {
-        // Across the pixel when both sides have normals, else against it.
-        const float* c = normal + 3 * i;
-        min_dot = 1.0f;
-        const bool inside = v >= r && v + r < h && u >= r && u + r < w;
-        for (int k = 0; k < 4; ++k) {
-          const int du = offsets[k][0], dv = offsets[k][1];
-          const bool a_inside = inside || (u - du >= 0 && u - du < w &&
-                                           v - dv >= 0 && v - dv < h);
-          const bool b_inside = inside || (u + du >= 0 && u + du < w &&
-                                           v + dv >= 0 && v + dv < h);
-          const int ja = i - steps[k], jb = i + steps[k];
-          const bool has_a = a_inside && has[ja], has_b = b_inside && has[jb];
-          if (has_a && has_b) {
-            min_dot = std::min(min_dot, Dot(normal + 3 * ja, normal + 3 * jb));
-          } else if (has_a) {
-            min_dot = std::min(min_dot, Dot(normal + 3 * ja, c));
-          } else if (has_b) {
-            min_dot = std::min(min_dot, Dot(normal + 3 * jb, c));
-          }
+      const float* c = normal + 3 * i;
+      float min_dot = 1.0f;
+      const bool inside = v >= r && v + r < h && u >= r && u + r < w;
+      for (int k = 0; k < 4; ++k) {
+        const int du = offsets[k][0], dv = offsets[k][1];
+        const bool a_inside =
+            inside || (u - du >= 0 && u - du < w && v - dv >= 0 && v - dv < h);
+        const bool b_inside =
+            inside || (u + du >= 0 && u + du < w && v + dv >= 0 && v + dv < h);
+        const int ja = i - steps[k], jb = i + steps[k];
+        const bool has_a = a_inside && has[ja], has_b = b_inside && has[jb];
+        if (has_a && has_b) {
+          min_dot = std::min(min_dot, Dot(normal + 3 * ja, normal + 3 * jb));
+        } else if (has_a) {
+          min_dot = std::min(min_dot, Dot(normal + 3 * ja, c));
+        } else if (has_b) {
+          min_dot = std::min(min_dot, Dot(normal + 3 * jb, c));
         }
       }
       dot_row[u] = std::clamp(min_dot, -1.0f, 1.0f);
