@@ -186,6 +186,16 @@ TEST(RegionOptions, CheckRefusesNonsense) {
   options = RegionOptions();
   options.angle_deg = 95;
   EXPECT_THROW(options.Check(), std::invalid_argument);
+  options = RegionOptions();
+  options.merge_peer_share = -1;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+  options = RegionOptions();
+  options.fill_passes = -1;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+  options = RegionOptions();
+  options.leftover_rms_sigmas = std::nan("");
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+  EXPECT_NO_THROW(RegionOptions().Check());
 }
 
 }  // namespace

@@ -39,8 +39,11 @@ struct RegionOptions {
   // gained (the fits have a robust refit instead).
   int shrink_passes = 0;
   // Adjacent regions merge when one plane fits each of them with an rms at
-  // most merge_rms_factor times that region's own (or the noise).
+  // most merge_rms_factor times that region's own (or the noise) ...
   double merge_rms_factor = 2.0;
+  // ... or, for both, the rougher region's rms when it has at least this
+  // share of the other's pixels (pieces of one warped face).
+  double merge_peer_share = 0.25;
   // Regions grow over the pixels within this many sigmas of their plane,
   // sigma the larger of the fit's rms and the depth noise, measured along
   // the ray at the region's centroid.

@@ -299,19 +299,29 @@ void FitRegions(const PointGrid& grid, const std::vector<int>& labels,
 }
 
 // How well one plane fits two point sets: the larger, over the two, of the
-// mean squared distance to the joint plane relative to what the set's own
-// fit (or the noise) allows. <= 1 means one plane explains both.
+// mean squared distance to the joint plane relative to what the rougher of
+// the two fits (or the noise) allows. <= 1 means one plane explains both.
+// Pieces of one warped face fit themselves more or less well by chance, so
+// the smoother piece is held to the rougher one's standard, but only when
+// that piece has at least peer_share of its pixels: a small rough blob
+// must not loosen the test for a large smooth face.
 double MergeCost(const RegionFit& a, const RegionFit& b, double noise,
-                 double factor, const Camera& camera, RegionFit* merged) {
+                 const RegionOptions& options, const Camera& camera,
+                 RegionFit* merged) {
   merged->moments = a.moments;
   merged->moments.Merge(b.moments);
   merged->ok = merged->moments.Fit(camera, &merged->plane, &merged->rms);
   if (!merged->ok) return std::numeric_limits<double>::infinity();
-  auto relative = [&](const RegionFit& f) {
-    const double allowed = factor * std::max(f.rms, noise);
+  const double share = options.merge_peer_share;
+  const int count_a = a.moments.count(), count_b = b.moments.count();
+  const double peer_a = count_a >= share * count_b ? a.rms : 0.0;
+  const double peer_b = count_b >= share * count_a ? b.rms : 0.0;
+  auto relative = [&](const RegionFit& f, double peer_rms) {
+    const double allowed =
+        options.merge_rms_factor * std::max({f.rms, peer_rms, noise});
     return f.moments.MeanSquaredDistance(merged->plane) / (allowed * allowed);
   };
-  return std::max(relative(a), relative(b));
+  return std::max(relative(a, peer_b), relative(b, peer_a));
 }
 
 // Whether the 16 pixels from row[0], the one after them and the 16 below
@@ -379,9 +389,8 @@ void MergeCoplanarRegions(const PointGrid& grid, const std::vector<int>& labels,
   auto push = [&](int a, int b) {
     if (a > b) std::swap(a, b);
     if (!fits[a - 1].ok || !fits[b - 1].ok) return;
-    const double cost =
-        MergeCost(fits[a - 1], fits[b - 1], noise, options.merge_rms_factor,
-                  grid.camera, &merged);
+    const double cost = MergeCost(fits[a - 1], fits[b - 1], noise, options,
+                                  grid.camera, &merged);
     if (cost > 1.0) return;
     seen_versions[{a, b}] = {version[a], version[b]};
     queue.push({cost, a, b});
@@ -399,8 +408,8 @@ void MergeCoplanarRegions(const PointGrid& grid, const std::vector<int>& labels,
         std::make_pair(version[c.a], version[c.b])) {
       continue;  // a newer cost for this pair is queued, or none is valid
     }
-    if (MergeCost(fits[c.a - 1], fits[c.b - 1], noise, options.merge_rms_factor,
-                  grid.camera, &merged) > 1.0) {
+    if (MergeCost(fits[c.a - 1], fits[c.b - 1], noise, options, grid.camera,
+                  &merged) > 1.0) {
       continue;
     }
     const int root = sets.Union(c.a, c.b);
@@ -790,8 +799,15 @@ void RegionOptions::Check() const {
     throw std::invalid_argument(
         "regions: merge_rms_factor must be >= 1, grow and refit sigmas >= 0");
   }
-  if (min_region_pixels < 0) {
-    throw std::invalid_argument("regions: min_region_pixels must be >= 0");
+  if (!(merge_peer_share >= 0.0)) {
+    throw std::invalid_argument("regions: merge_peer_share must be >= 0");
+  }
+  if (min_region_pixels < 0 || fill_passes < 0 || fill_passes > 100) {
+    throw std::invalid_argument(
+        "regions: min_region_pixels must be >= 0, fill_passes 0 to 100");
+  }
+  if (!(leftover_rms_sigmas >= 0.0)) {
+    throw std::invalid_argument("regions: leftover_rms_sigmas must be >= 0");
   }
 }
 
