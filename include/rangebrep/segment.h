@@ -44,6 +44,8 @@ struct RegionOptions {
   // ... or, for both, the rougher region's rms when it has at least this
   // share of the other's pixels (pieces of one warped face).
   double merge_peer_share = 0.25;
+  // ... that rms counting up to this many noise sigmas.
+  double merge_peer_max_sigmas = 3.0;
   // Regions grow over the pixels within this many sigmas of their plane,
   // sigma the larger of the fit's rms and the depth noise, measured along
   // the ray at the region's centroid.

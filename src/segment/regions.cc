@@ -314,8 +314,11 @@ double MergeCost(const RegionFit& a, const RegionFit& b, double noise,
   if (!merged->ok) return std::numeric_limits<double>::infinity();
   const double share = options.merge_peer_share;
   const int count_a = a.moments.count(), count_b = b.moments.count();
-  const double peer_a = count_a >= share * count_b ? a.rms : 0.0;
-  const double peer_b = count_b >= share * count_a ? b.rms : 0.0;
+  // A peer rougher than a face can be is two faces merged already: capped,
+  // so that merges do not snowball.
+  const double cap = options.merge_peer_max_sigmas * noise;
+  const double peer_a = count_a >= share * count_b ? std::min(a.rms, cap) : 0.0;
+  const double peer_b = count_b >= share * count_a ? std::min(b.rms, cap) : 0.0;
   auto relative = [&](const RegionFit& f, double peer_rms) {
     const double allowed =
         options.merge_rms_factor * std::max({f.rms, peer_rms, noise});
@@ -726,8 +729,16 @@ class Segmenter {
       const double tolerance = options_.grow_distance_sigmas *
                                std::max(f.rms / cosine, jumps_.noise_sigma) *
                                cosine;
+      // Rough regions (warped faces, or two faces no merge should have
+      // joined) reach farther, but do not rank their pixels nearer for
+      // it: a pixel joins first the region it lies nearest to, measured
+      // against at most a noise-level region's tolerance.
+      const double rank_distance = std::min(
+          tolerance, options_.grow_distance_sigmas * jumps_.noise_sigma);
       planes[k].plane = f.plane;
       planes[k].inverse_tolerance = tolerance > 0.0 ? 1.0 / tolerance : 0.0;
+      planes[k].inverse_rank_distance =
+          rank_distance > 0.0 ? 1.0 / rank_distance : 0.0;
       planes[k].ok = true;
     }
     return planes;
@@ -799,8 +810,9 @@ void RegionOptions::Check() const {
     throw std::invalid_argument(
         "regions: merge_rms_factor must be >= 1, grow and refit sigmas >= 0");
   }
-  if (!(merge_peer_share >= 0.0)) {
-    throw std::invalid_argument("regions: merge_peer_share must be >= 0");
+  if (!(merge_peer_share >= 0.0) || !(merge_peer_max_sigmas >= 0.0)) {
+    throw std::invalid_argument(
+        "regions: merge_peer_share and merge_peer_max_sigmas must be >= 0");
   }
   if (min_region_pixels < 0 || fill_passes < 0 || fill_passes > 100) {
     throw std::invalid_argument(

@@ -71,11 +71,10 @@ void SeededGrowth::Run(const std::vector<uint8_t>& bits,
     ForNeighbours(p, w, bits_of[p], [&](int q) {
       const int c = cell[q];
       if (c == kTaken) return;
-      const double relative =
-          std::abs(g.plane.SignedDistance(points[q])) * g.inverse_tolerance;
-      if (!(relative <= 1.0)) return;
-      const int key =
-          std::min(kBuckets - 1, static_cast<int>(relative * kBuckets));
+      const double distance = std::abs(g.plane.SignedDistance(points[q]));
+      if (!(distance * g.inverse_tolerance <= 1.0)) return;
+      const double rank = distance * g.inverse_rank_distance;
+      const int key = std::min(kBuckets - 1, static_cast<int>(rank * kBuckets));
       // Buckets go lowest first, each in order: the entry queued before
       // takes q first.
       if (key + 1 >= c) return;

@@ -19,7 +19,10 @@ namespace rangebrep::segment_internal {
 struct GrowthPlane {
   Plane plane;
   double inverse_tolerance = 0.0;  // 1 / the largest distance that joins
-  bool ok = false;                 // false: the seeds stay but do not grow
+  // 1 / the distance that ranks like the tolerance does (pixels nearest
+  // their plane relative to it join first); at most the tolerance.
+  double inverse_rank_distance = 0.0;
+  bool ok = false;  // false: the seeds stay but do not grow
 };
 
 // Runs on one image again and again as the seeds change, keeping its queues
