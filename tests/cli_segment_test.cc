@@ -42,9 +42,9 @@ TEST(SegmentCli, WritesLabelsMsSegAndDebugPictures) {
   }
   EXPECT_GT(regions_from_10, 15000);
   for (const char* name :
-       {"depth.png", "jump_edges.png", "roof_edges_raw.png", "roof_edges.png",
-        "normals.png", "hough_lines.png", "regions_seeded.png",
-        "regions_shrunk.png", "regions.png"}) {
+       {"depth.png", "speckle.png", "jump_edges.png", "roof_edges_raw.png",
+        "roof_edges.png", "normals.png", "hough_lines.png",
+        "regions_seeded.png", "regions_shrunk.png", "regions.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.path() / "debug" / name)) << name;
   }
   // And the labels score as the ground truth says they should.
@@ -122,7 +122,7 @@ TEST(SegcompCli, TableOfTheSharedAbwImages) {
   EXPECT_NEAR(truth, 19.2, 0.05);
   // Where the method stands now (issue 3 asks for 0.90 of the regions):
   // a regression guard, not the goal.
-  EXPECT_GE(correct / truth, 0.86) << report;
+  EXPECT_GE(correct / truth, 0.88) << report;
   EXPECT_LE(angle, 1.5) << report;
 }
 

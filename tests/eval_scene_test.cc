@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "eval/plane_fit.h"
 #include "rangebrep/camera.h"
 #include "rangebrep/errors.h"
 #include "rangebrep/eval.h"
@@ -311,6 +313,53 @@ TEST(AbwSceneTest, ShadowsUnderAMeshFaceAreNotCounted) {
   }
   EXPECT_EQ(CompareRegions(scene.truth, machine, {}).correct, 0);
   EXPECT_EQ(CompareRegions(scene.truth, machine, scene.counted).correct, 1);
+}
+
+TEST(AbwSceneTest, TruePlanesIgnoreWrongDepths) {
+  // A flat region (raw 100: constant Z, normal along the axis) with a
+  // corner of wrong depths (raw 112, 15 mm off) that tilt a plain TLS plane
+  // by degrees; the robust plane is the region's.
+  TempDir dir;
+  const int n = 512;
+  std::vector<uint8_t> range(n * n, 0), gt(n * n, 0);
+  std::vector<int> labels(n * n, 0);
+  for (int r = 200; r < 300; ++r) {
+    for (int c = 200; c < 300; ++c) {
+      const bool wrong = r < 210 && c < 220;
+      range[r * n + c] = wrong ? 112 : 100;
+      gt[r * n + c] = 10;
+      labels[r * n + c] = 1;
+    }
+  }
+  const std::string range_path = dir / "scan.range";
+  WriteSunRaster(range_path, n, n, range);
+  WriteSunRaster(dir / "scan.gt-seg", n, n, gt);
+  const EvalScene scene = LoadEvalScene(range_path);
+  ASSERT_EQ(scene.true_normals.count(10), 1u);
+  const Eigen::Vector3d axis(0, 0, -1);  // towards the sensor
+  EXPECT_LT((scene.true_normals.at(10) - axis).norm(), 1e-9);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < n * n; ++i) {
+    if (gt[i] == 10) points.push_back(scene.points[i]);
+  }
+  EXPECT_GT(eval_internal::AngleDeg(
+                eval_internal::FitPlaneTls(points)->normal.cwiseAbs(),
+                axis.cwiseAbs()),
+            1.0);
+
+  // The label image's own region, refitted the same way: no angle.
+  const EvalReport refit = EvaluateLabels(labels, scene);
+  ASSERT_EQ(refit.hoover.correct, 1);
+  EXPECT_LT(refit.angle_max_deg.value(), 1e-6);
+  // A segmentation's own planes, scored as given: 10 degrees off.
+  const double a = 10.0 * M_PI / 180.0;
+  const std::vector<Eigen::Vector3d> normals = {
+      Eigen::Vector3d(std::sin(a), 0, -std::cos(a))};
+  const EvalReport own = EvaluateLabels(labels, normals, scene);
+  ASSERT_EQ(own.hoover.correct, 1);
+  EXPECT_NEAR(own.angle_max_deg.value(), 10.0, 1e-9);
+  // A correct region with no normal given is refused.
+  EXPECT_THROW(EvaluateLabels(labels, {}, scene), std::invalid_argument);
 }
 
 }  // namespace

@@ -186,6 +186,13 @@ EvalReport EvaluateMesh(const PolygonMesh& mesh, const EvalScene& scene,
 EvalReport EvaluateLabels(const std::vector<int>& labels,
                           const EvalScene& scene,
                           const EvalOptions& options = {});
+// The same, scoring the result's own plane normals (camera frame; label l
+// has region_normals_cam[l - 1]) instead of planes fitted to its labelled
+// pixels: how good the planes a segmentation outputs are.
+EvalReport EvaluateLabels(
+    const std::vector<int>& labels,
+    const std::vector<Eigen::Vector3d>& region_normals_cam,
+    const EvalScene& scene, const EvalOptions& options = {});
 
 // RESULT is a mesh (OFF or PLY) or a label image (PNG, 16- or 8-bit; or a
 // SegComp Sun rasterfile, regions >= 10 as in .gt-seg), told apart by

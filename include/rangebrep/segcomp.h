@@ -19,8 +19,10 @@ struct SegcompImage {
   int under = 0;
   int missed = 0;
   int noise = 0;
-  double angle_mean_deg = 0.0;  // over the correct regions (0 if none)
-  double segment_ms = 0.0;      // SegmentPointGrid, wall clock
+  // Over the correct regions (0 if none): each region's fitted plane
+  // against the robust TLS plane of its .gt-seg region's points.
+  double angle_mean_deg = 0.0;
+  double segment_ms = 0.0;  // SegmentPointGrid, wall clock
 };
 
 struct SegcompSummary {

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "rangebrep/despeckle.h"
 #include "rangebrep/edges.h"
 #include "rangebrep/lines.h"
 #include "rangebrep/point_grid.h"
@@ -14,6 +15,7 @@
 namespace rangebrep {
 
 struct SegmentationOptions {
+  DespeckleOptions despeckle;
   JumpEdgeOptions jumps;
   // Normals and roof edges at each of these windows, coarse to fine
   // (normals.window is replaced by each in turn).
@@ -28,15 +30,16 @@ struct SegmentationOptions {
 };
 
 struct SegmentationTimings {
-  double jumps_ms = 0, normals_ms = 0, roofs_ms = 0, regions_ms = 0,
-         adjacency_ms = 0, hough_ms = 0, jump_labels_ms = 0;
+  double despeckle_ms = 0, jumps_ms = 0, normals_ms = 0, roofs_ms = 0,
+         regions_ms = 0, adjacency_ms = 0, hough_ms = 0, jump_labels_ms = 0;
   double TotalMs() const {
-    return jumps_ms + normals_ms + roofs_ms + regions_ms + adjacency_ms +
-           hough_ms + jump_labels_ms;
+    return despeckle_ms + jumps_ms + normals_ms + roofs_ms + regions_ms +
+           adjacency_ms + hough_ms + jump_labels_ms;
   }
 };
 
 struct SegmentationResult {
+  std::vector<uint8_t> speckle;  // 1 = a depth that fit no neighbour
   JumpEdgeMap jumps;
   std::vector<SurfaceScale> scales;  // coarse to fine
   Segmentation segmentation;

@@ -229,7 +229,8 @@ EvalReport EvaluateLabels(const std::vector<int>& labels,
                      "no such file (needed to fit the planes of a label "
                      "image's regions)");
   }
-  // A label region's normal: the TLS plane of its range points.
+  // A label region's normal: the robust TLS plane of its range points, as
+  // the true regions'.
   std::map<int, std::vector<Eigen::Vector3d>> points;
   for (const RegionPair& pair : report.hoover.correct_pairs) {
     points[pair.machine];
@@ -241,10 +242,33 @@ EvalReport EvaluateLabels(const std::vector<int>& labels,
   }
   std::map<int, Eigen::Vector3d> normals;
   for (const auto& [label, list] : points) {
-    if (const auto plane = eval_internal::FitPlaneTls(list)) {
+    if (const auto plane = eval_internal::FitPlaneRobust(list)) {
       normals[label] = eval_internal::TowardsSensor(
           plane->normal, plane->centroid, scene.camera);
     }
+  }
+  ScoreAngles(normals, scene, report);
+  return report;
+}
+
+EvalReport EvaluateLabels(
+    const std::vector<int>& labels,
+    const std::vector<Eigen::Vector3d>& region_normals_cam,
+    const EvalScene& scene, const EvalOptions& options) {
+  options.Check();
+  CheckResultSize("the label image", labels.size(), scene);
+  EvalReport report = ScoreRegions(labels, scene, options);
+  report.result_kind = ResultKind::kLabels;
+  std::map<int, Eigen::Vector3d> normals;
+  for (const RegionPair& pair : report.hoover.correct_pairs) {
+    const int l = pair.machine;
+    if (l < 1 || l > static_cast<int>(region_normals_cam.size()) ||
+        !region_normals_cam[l - 1].allFinite() ||
+        region_normals_cam[l - 1].norm() == 0.0) {
+      throw std::invalid_argument("eval: no normal given for region " +
+                                  std::to_string(l));
+    }
+    normals[l] = region_normals_cam[l - 1].normalized();
   }
   ScoreAngles(normals, scene, report);
   return report;

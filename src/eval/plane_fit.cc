@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace rangebrep::eval_internal {
 
@@ -23,6 +24,33 @@ std::optional<Plane> FitPlaneTls(const std::vector<Eigen::Vector3d>& points) {
   // Eigenvalues come in increasing order: column 0 is the normal.
   Plane plane{solver.eigenvectors().col(0).normalized(), centroid};
   if (!plane.normal.allFinite()) return std::nullopt;
+  return plane;
+}
+
+std::optional<Plane> FitPlaneRobust(
+    const std::vector<Eigen::Vector3d>& points) {
+  std::optional<Plane> plane = FitPlaneTls(points);
+  std::vector<Eigen::Vector3d> inliers = points;
+  for (int round = 0; plane && round < 3; ++round) {
+    double sum2 = 0.0;
+    for (const auto& p : inliers) {
+      const double d = plane->normal.dot(p - plane->centroid);
+      sum2 += d * d;
+    }
+    const double limit = 2.5 * std::sqrt(sum2 / inliers.size());
+    std::vector<Eigen::Vector3d> next;
+    for (const auto& p : points) {
+      if (std::abs(plane->normal.dot(p - plane->centroid)) <= limit) {
+        next.push_back(p);
+      }
+    }
+    // Nothing to drop (or too little left): the plane stands.
+    if (next.size() == inliers.size() || next.size() < 3) break;
+    const std::optional<Plane> refit = FitPlaneTls(next);
+    if (!refit) break;
+    plane = refit;
+    inliers = std::move(next);
+  }
   return plane;
 }
 

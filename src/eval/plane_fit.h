@@ -20,6 +20,12 @@ struct Plane {
 // direction of least spread. None for fewer than 3 points.
 std::optional<Plane> FitPlaneTls(const std::vector<Eigen::Vector3d>& points);
 
+// The TLS plane, refitted up to three times to the points within 2.5 rms
+// of the last: a region's plane, not its outliers' (ABW ground-truth
+// regions hold wrong depths that tilt a plain TLS plane by up to 68
+// degrees). None for fewer than 3 points.
+std::optional<Plane> FitPlaneRobust(const std::vector<Eigen::Vector3d>& points);
+
 // The largest distance of a point from the plane.
 double MaxDistance(const Plane& plane,
                    const std::vector<Eigen::Vector3d>& points);

@@ -63,7 +63,8 @@ void SetPoints(const DepthInput& input, EvalScene& scene) {
   scene.point_valid = std::move(grid.valid);
 }
 
-// The TLS plane of every true region's range points (ABW has no planes).
+// The robust TLS plane of every true region's range points (ABW has no
+// planes).
 void FitTrueNormals(EvalScene& scene) {
   std::map<int, std::vector<Eigen::Vector3d>> points;
   for (size_t i = 0; i < scene.truth.size(); ++i) {
@@ -72,7 +73,7 @@ void FitTrueNormals(EvalScene& scene) {
     }
   }
   for (const auto& [label, list] : points) {
-    if (const auto plane = eval_internal::FitPlaneTls(list)) {
+    if (const auto plane = eval_internal::FitPlaneRobust(list)) {
       scene.true_normals[label] = eval_internal::TowardsSensor(
           plane->normal, plane->centroid, scene.camera);
     }

@@ -129,6 +129,7 @@ void WriteSegmentationDebug(const std::string& dir, const PointGrid& grid,
     throw InputError(dir, "cannot create the debug folder");
   }
   Write(folder, "depth.png", DepthPicture(grid));
+  Write(folder, "speckle.png", Binary(grid, result.speckle));
   Write(folder, "jump_edges.png", Binary(grid, result.jumps.is_jump));
   if (result.scales.empty()) return;
   const SurfaceScale& coarse = result.scales.front();

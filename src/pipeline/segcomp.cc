@@ -39,8 +39,14 @@ SegcompSummary RunSegcomp(const std::string& dir,
     const PointGrid grid = MakePointGrid(input.image, input.camera);
     const SegmentationResult result = SegmentPointGrid(grid, segmentation);
     const EvalScene scene = LoadEvalScene(path, eval);
+    // The angles of the planes the segmentation fitted (what the next stage
+    // uses), not of planes refitted to its label image.
+    std::vector<Eigen::Vector3d> normals_cam;
+    for (const Region& region : result.segmentation.regions) {
+      normals_cam.push_back(region.plane.normal_cam);
+    }
     const EvalReport report =
-        EvaluateLabels(result.segmentation.labels, scene, eval);
+        EvaluateLabels(result.segmentation.labels, normals_cam, scene, eval);
     SegcompImage image;
     image.name = fs::path(path).filename().string();
     image.gt_regions = report.hoover.truth_regions;

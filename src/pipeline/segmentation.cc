@@ -25,6 +25,7 @@ class Stopwatch {
 }  // namespace
 
 void SegmentationOptions::Check() const {
+  despeckle.Check();
   jumps.Check();
   if (normal_windows.empty()) {
     throw std::invalid_argument("segmentation: no normal window given");
@@ -41,11 +42,16 @@ void SegmentationOptions::Check() const {
   jump_labels.Check();
 }
 
-SegmentationResult SegmentPointGrid(const PointGrid& grid,
+SegmentationResult SegmentPointGrid(const PointGrid& input_grid,
                                     const SegmentationOptions& options) {
   options.Check();
   SegmentationResult r;
   Stopwatch clock;
+  // Every stage sees the speckle as missing data: wrong depths belong to no
+  // face, and a label image says which pixels one plane explains.
+  r.speckle = FindSpeckle(input_grid, options.despeckle);
+  const PointGrid grid = WithoutSpeckle(input_grid, r.speckle);
+  r.timings.despeckle_ms = clock.LapMs();
   r.jumps = DetectJumpEdges(grid, options.jumps);
   r.timings.jumps_ms = clock.LapMs();
   std::vector<NormalMap> normals =
