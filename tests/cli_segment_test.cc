@@ -122,7 +122,7 @@ TEST(SegcompCli, TableOfTheSharedAbwImages) {
   EXPECT_NEAR(truth, 19.2, 0.05);
   // Where the method stands now (issue 3 asks for 0.90 of the regions):
   // a regression guard, not the goal.
-  EXPECT_GE(correct / truth, 0.88) << report;
+  EXPECT_GE(correct / truth, 0.89) << report;
   EXPECT_LE(angle, 1.5) << report;
 }
 

@@ -195,6 +195,9 @@ TEST(RegionOptions, CheckRefusesNonsense) {
   options = RegionOptions();
   options.leftover_rms_sigmas = std::nan("");
   EXPECT_THROW(options.Check(), std::invalid_argument);
+  options = RegionOptions();
+  options.border_passes = -1;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
   EXPECT_NO_THROW(RegionOptions().Check());
 }
 

@@ -3,6 +3,7 @@
 // pixels or more be detected correctly (Hoover et al., tolerance 0.8).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -79,6 +80,49 @@ TEST(SegmentationScenes, BundledScenes) {
     ++scenes;
   }
   EXPECT_GE(scenes, 12);
+}
+
+// Grown pixels (not seeds) beside another region that lie nearer its
+// plane than their own region's.
+int NearerTheNeighbour(const PointGrid& grid, const Segmentation& seg) {
+  int n = 0;
+  const int w = grid.width;
+  for (int v = 0; v < grid.height; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const int p = v * w + u, l = seg.labels[p];
+      if (l == 0 || seg.labels_shrunk[p] != 0) continue;
+      const Eigen::Vector3d& x = grid.point_cam[p];
+      const double own = std::abs(seg.regions[l - 1].plane.SignedDistance(x));
+      bool nearer = false;
+      for (int q : {p - 1, p + 1, p - w, p + w}) {
+        if (q < 0 || q >= w * grid.height || std::abs(q % w - u) > 1) continue;
+        const int m = seg.labels[q];
+        nearer |= m > 0 && m != l &&
+                  std::abs(seg.regions[m - 1].plane.SignedDistance(x)) < own;
+      }
+      n += nearer;
+    }
+  }
+  return n;
+}
+
+TEST(SegmentationScenes, BordersSettleOnTheNearerPlane) {
+  TempDir dir;
+  const std::string prefix = dir / "two_on_floor";
+  WriteSynthResult(
+      prefix,
+      RenderScene(ReadSceneJson(DataDir() + "/two_on_floor.scene.json")));
+  const DepthInput input = ReadDepthInput(prefix + ".depth.png");
+  const PointGrid grid = MakePointGrid(input.image, input.camera);
+  SegmentationOptions unsettled, settled;
+  unsettled.regions.border_passes = 0;
+  settled.regions.border_passes = 100;
+  const int before =
+      NearerTheNeighbour(grid, SegmentPointGrid(grid, unsettled).segmentation);
+  const int after =
+      NearerTheNeighbour(grid, SegmentPointGrid(grid, settled).segmentation);
+  EXPECT_GT(before, 0);
+  EXPECT_LT(after, before / 10) << before;
 }
 
 TEST(SegmentationScenes, SharedScenes) {

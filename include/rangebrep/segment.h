@@ -50,6 +50,9 @@ struct RegionOptions {
   // sigma the larger of the fit's rms and the depth noise, measured along
   // the ray at the region's centroid.
   double grow_distance_sigmas = 5.0;
+  // Then grown pixels beside another region move to the one whose plane
+  // they lie nearer, for this many passes.
+  int border_passes = 2;
   // Robust refit: drop points farther than this many rms from the plane.
   double refit_sigmas = 2.5;
   int min_region_pixels = 0;  // 0 = automatic (from the image size)

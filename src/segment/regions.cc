@@ -13,6 +13,7 @@
 #include <set>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "rangebrep/segment.h"
@@ -615,6 +616,7 @@ class Segmenter {
     }
     seg_.labels_shrunk = std::move(seeds_);
     growth_.Run(bits_, GrowthPlanes(), grown_);
+    SettleBorders();
     for (int p : growth_.grown()) ++count[grown_[p]];
     Renumber(count);
     FillGaps(grid_, bits_, options_.fill_passes, seg_.regions, grown_);
@@ -644,6 +646,39 @@ class Segmenter {
       const int open = ((bits[i] & kUsable) != 0) & (grown[i] == 0) &
                        (has_normal[i] != 0) & (is_roof[i] == 0);
       bits[i] = static_cast<uint8_t>((bits[i] & ~kOpen) | open * kOpen);
+    }
+  }
+
+  // The growth hands a pixel near a crease to whichever region reaches it
+  // first; a grown pixel beside another region goes to the one whose plane
+  // it lies nearer, all of a pass's moves at once, for border_passes
+  // passes (seeds never move).
+  void SettleBorders() {
+    const int w = grid_.width;
+    std::vector<std::pair<int, int>> moves;
+    for (int pass = 0; pass < options_.border_passes; ++pass) {
+      moves.clear();
+      for (int p : growth_.grown()) {
+        const int l = grown_[p];
+        if (l <= 0 || !fits_[l - 1].ok) continue;
+        const Eigen::Vector3d& point = grid_.point_cam[p];
+        double nearest = -1.0;
+        int nearest_label = l;
+        ForNeighbours(p, w, bits_[p], [&](int q) {
+          const int m = grown_[q];
+          if (m <= 0 || m == l || m == nearest_label || !fits_[m - 1].ok) {
+            return;
+          }
+          if (nearest < 0.0) {
+            nearest = std::abs(fits_[l - 1].plane.SignedDistance(point));
+          }
+          const double d = std::abs(fits_[m - 1].plane.SignedDistance(point));
+          if (d < nearest) nearest = d, nearest_label = m;
+        });
+        if (nearest_label != l) moves.push_back({p, nearest_label});
+      }
+      if (moves.empty()) break;
+      for (const auto& [p, m] : moves) grown_[p] = m;
     }
   }
 
@@ -813,6 +848,9 @@ void RegionOptions::Check() const {
   if (!(merge_peer_share >= 0.0) || !(merge_peer_max_sigmas >= 0.0)) {
     throw std::invalid_argument(
         "regions: merge_peer_share and merge_peer_max_sigmas must be >= 0");
+  }
+  if (border_passes < 0 || border_passes > 100) {
+    throw std::invalid_argument("regions: border_passes must be 0 to 100");
   }
   if (min_region_pixels < 0 || fill_passes < 0 || fill_passes > 100) {
     throw std::invalid_argument(
