@@ -110,6 +110,19 @@ TEST(Camera, CheckNamesTheBadField) {
   c = Ortho();
   c.height = 0;
   EXPECT_THROW(c.Check(), std::invalid_argument);
+  // Finite and positive but absurd.
+  c = Pinhole();
+  c.fx = 1e-300;
+  EXPECT_THROW(c.Check(), std::invalid_argument);
+  c = Ortho();
+  c.depth_scale = 1e300;
+  EXPECT_THROW(c.Check(), std::invalid_argument);
+  c = Ortho();
+  c.width = 1 << 20;
+  EXPECT_THROW(c.Check(), std::invalid_argument);
+  c = Pinhole();
+  c.cx = 1e9;
+  EXPECT_THROW(c.Check(), std::invalid_argument);
   EXPECT_NO_THROW(Ortho().Check());
   EXPECT_NO_THROW(Pinhole().Check());
 }

@@ -1,6 +1,7 @@
 #include "rangebrep/camera.h"
 
 #include <cmath>
+#include <cstdio>
 #include <regex>
 #include <stdexcept>
 #include <string>
@@ -24,6 +25,19 @@ void RequirePositive(const char* field, double value) {
   }
 }
 
+// Finite and positive, yet absurd: a value that makes back-projection
+// overflow or lose every digit (1e-300, 1e300) is refused too.
+void RequireSane(const char* field, double value, double lo, double hi) {
+  RequirePositive(field, value);
+  if (value < lo || value > hi) {
+    char range[64];
+    std::snprintf(range, sizeof range, "%g to %g", lo, hi);
+    throw std::invalid_argument(std::string("camera field '") + field +
+                                "' must be " + range + ", got " +
+                                std::to_string(value));
+  }
+}
+
 }  // namespace
 
 const char* CameraModelName(CameraModel model) {
@@ -35,16 +49,30 @@ void Camera::Check() const {
     throw std::invalid_argument("camera field 'width' must be positive");
   if (height <= 0)
     throw std::invalid_argument("camera field 'height' must be positive");
+  // No scanner has 65536 pixels a side; the principal point may lie off
+  // the image (a crop), but not absurdly far.
+  if (width > 65536 || height > 65536) {
+    throw std::invalid_argument(
+        "camera fields 'width' and 'height' must be at most 65536");
+  }
   RequireFinite("cx", cx);
   RequireFinite("cy", cy);
-  if (IsPinhole()) {
-    RequirePositive("fx", fx);
-    RequirePositive("fy", fy);
-  } else {
-    RequirePositive("pixel_size", pixel_size);
+  if (std::abs(cx) > 1e6 || std::abs(cy) > 1e6) {
+    throw std::invalid_argument(
+        "camera fields 'cx' and 'cy' must lie within 1e6 pixels");
   }
-  RequirePositive("depth_scale", depth_scale);
+  if (IsPinhole()) {
+    RequireSane("fx", fx, 1e-3, 1e9);
+    RequireSane("fy", fy, 1e-3, 1e9);
+  } else {
+    RequireSane("pixel_size", pixel_size, 1e-12, 1e12);
+  }
+  RequireSane("depth_scale", depth_scale, 1e-12, 1e12);
   RequireFinite("depth_offset", depth_offset);
+  if (std::abs(depth_offset) > 1e12) {
+    throw std::invalid_argument(
+        "camera field 'depth_offset' must lie within 1e12");
+  }
 }
 
 Eigen::Vector3d Camera::Backproject(const Eigen::Vector2d& uv,
