@@ -253,10 +253,12 @@ class JumpDistance {
 double DepthScale(const PointGrid& grid, const JumpEdgeMap& jumps) {
   double z_sum = 0.0;
   int z_count = 0;
+  // Branch free (adding 0 changes no bit of the sum): which pixels are
+  // usable is hard to predict.
   for (size_t i = 0; i < grid.valid.size(); ++i) {
-    if (grid.valid[i] && !jumps.is_jump[i]) {
-      z_sum += grid.point_cam[i].z(), ++z_count;
-    }
+    const bool usable = (grid.valid[i] != 0) & (jumps.is_jump[i] == 0);
+    z_sum += usable ? grid.point_cam[i].z() : 0.0;
+    z_count += usable;
   }
   if (z_count == 0) return 0.0;
   const double z_mean = z_sum / z_count;
@@ -281,6 +283,39 @@ inline int NextSet(const uint8_t* flag, int from, int to) {
   return to;
 }
 
+// A row of normals (x, y, z rows n apart; 0 where has is not set, in
+// place) and has_normal into the map, in loops that vectorise.
+RANGEBREP_SIMD_CLONES void StoreRow(float* __restrict xyz,
+                                    const uint8_t* __restrict has, int n,
+                                    float* __restrict normal,
+                                    uint8_t* __restrict has_normal) {
+  float *x = xyz, *y = xyz + n, *z = xyz + 2 * n;
+  // Two loops: GCC vectorises each well, not the two in one.
+  for (int u = 0; u < n; ++u) {
+    const bool h = has[u] != 0;
+    x[u] = h ? x[u] : 0.0f;
+    y[u] = h ? y[u] : 0.0f;
+    z[u] = h ? z[u] : 0.0f;
+    has_normal[u] = h;
+  }
+  for (int u = 0; u < n; ++u) {
+    normal[3 * u] = x[u];
+    normal[3 * u + 1] = y[u];
+    normal[3 * u + 2] = z[u];
+  }
+}
+
+// has[j] = whether state[j] is 1 (a normal), other[j] = whether it is 3
+// (left to FitListed), in a loop that vectorises.
+RANGEBREP_SIMD_CLONES void Classify(const double* __restrict state, int n,
+                                    uint8_t* __restrict has,
+                                    uint8_t* __restrict other) {
+  for (int j = 0; j < n; ++j) {
+    has[j] = state[j] == 1.0;
+    other[j] = state[j] == 3.0;
+  }
+}
+
 // What the windows of one image row share.
 struct RowInput {
   int v;
@@ -289,7 +324,8 @@ struct RowInput {
   const double *x, *y, *z;       // point_cam
 };
 
-// Fills the normals of one window, an image row at a time.
+// Fills the normals of one window, an image row at a time, into row
+// buffers stored whole at the row's end (so the maps need no clearing).
 class WindowFit {
  public:
   WindowFit(const PointGrid& grid, const NormalOptions& options, double w_scale,
@@ -302,7 +338,15 @@ class WindowFit {
         state_(grid.width),
         run_(grid.width),
         rest_(grid.width),
+        other_(grid.width),
+        has_(grid.width),
         normal_(3 * static_cast<size_t>(grid.width)),
+        list_u_(grid.width + 1),
+        list_r_(grid.width + 1),
+        listed_stride_(grid.width + 8),
+        listed_moments_(static_cast<size_t>(kListed) * listed_stride_),
+        listed_state_(grid.width),
+        listed_normal_(3 * static_cast<size_t>(grid.width)),
         table_rows_(2 * r_max_ + 2),
         min_support_(r_max_ + 1) {
     for (int r = 1; r <= r_max_; ++r) {
@@ -335,8 +379,9 @@ class WindowFit {
       table_rows_[k] = ring.Channel(std::clamp(v - r_max + k, 0, h), 0);
     }
     // Full-radius windows inside the image a run of columns at a time
-    // (runs of usable pixels with no jump in reach), the rest one by one
-    // (usable pixels with a jump 1 to r_max away or near the border).
+    // (runs of usable pixels with no jump in reach), the rest listed and
+    // fitted together (usable pixels with a jump 1 to r_max away or near
+    // the border).
     const uint8_t* usable = in.usable;
     const uint8_t* distance = in.jump_distance;
     uint8_t* run = run_.data();
@@ -349,6 +394,8 @@ class WindowFit {
       run[u] = usable[u] & clear;
       rest[u] = usable[u] & !clear & (distance[u] >= 2);
     }
+    std::fill(has_.begin(), has_.end(), 0);
+    listed_ = 0;
     if (rows_inside) {
       for (int u = NextSet(run, lo, hi); u < hi; u = NextSet(run, u, hi)) {
         const int first = u;
@@ -367,16 +414,26 @@ class WindowFit {
       if (u >= w) break;
       rest[u] |= run[u];
     }
+    // Smaller windows near jumps, none right beside one.
     for (int u = NextSet(rest, 0, w); u < w; u = NextSet(rest, u + 1, w)) {
-      // Smaller windows near jumps, none right beside one.
-      AnyWindow(in, u, std::min(r_max, distance[u] - 1), stride);
+      list_u_[listed_] = u;
+      list_r_[listed_++] = std::min(r_max, distance[u] - 1);
     }
+    if (camera_.IsPinhole()) {
+      FitListed<true>(in, stride);
+    } else {
+      FitListed<false>(in, stride);
+    }
+    const int i = grid_.Index(0, v);
+    StoreRow(normal_.data(), has_.data(), w, map_.normal_cam[i].data(),
+             &map_.has_normal[i]);
   }
 
  private:
   // The windows of columns [lo, hi), all full-radius, inside the image
   // and with no jump: first as full windows (no unusable pixel, most),
-  // then the others as general ones, a run of them at a time.
+  // then the others as general ones, a run of them at a time; the few
+  // those cannot decide are listed for FitListed.
   template <bool kPinhole>
   void RunOfWindows(const RowInput& in, int lo, int hi, int stride) {
     const int r_max = r_max_, v = in.v, n = hi - lo;
@@ -404,10 +461,11 @@ class WindowFit {
     f.ortho_scale = -w_scale_ * camera_.pixel_size;
     f.min_support = min_support_[r_max];
     double* state = state_.data();
-    float *x = normal_.data(), *y = x + n, *z = y + n;
+    const int w = grid_.width;
+    float *x = normal_.data() + lo, *y = x + w, *z = y + w;
     FitFullWindows<kPinhole>(corners, f, in.x + lo, in.y + lo, in.z + lo, n,
                              state, x, y, z);
-    // The others: a run at a time.
+    // The others: a run at a time, from the same corners.
     for (int j = 0; j < n;) {
       if (state[j] != 0.0) {
         ++j;
@@ -422,20 +480,61 @@ class WindowFit {
       }
       Constants g = f;
       g.first_u = lo + first;
-      FitWindows<kPinhole>(part, g, in.x + lo + first, in.y + lo + first,
-                           in.z + lo + first, j - first, state + first,
-                           x + first, y + first, z + first);
+      FitRunWindows<kPinhole>(part, g, in.x + lo + first, in.y + lo + first,
+                              in.z + lo + first, j - first, state + first,
+                              x + first, y + first, z + first);
     }
-    const int i = grid_.Index(lo, v);
-    Eigen::Vector3f* normal = &map_.normal_cam[i];
-    uint8_t* has = &map_.has_normal[i];
-    for (int j = 0; j < n; ++j) {
-      if (state[j] == 1.0) {
-        normal[j] = Eigen::Vector3f(x[j], y[j], z[j]);
-        has[j] = 1;
-      } else if (state[j] == 3.0) {
-        AnyWindow(in, lo + j, r_max, stride);  // too close to call here
+    // Those FitRunWindows could not decide (state 3, few) are listed for
+    // FitListed.
+    uint8_t* has = has_.data() + lo;
+    uint8_t* other = other_.data();
+    Classify(state, n, has, other);
+    for (int j = NextSet(other, 0, n); j < n; j = NextSet(other, j + 1, n)) {
+      list_u_[listed_] = lo + j;
+      list_r_[listed_++] = r_max;
+    }
+  }
+
+  // The listed windows (list_u_, list_r_: column and radius), any clipped
+  // by the border or with unusable pixels: their moments gathered, then
+  // fitted in a loop that vectorises; AnyWindow takes the few it cannot
+  // decide.
+  template <bool kPinhole>
+  void FitListed(const RowInput& in, int stride) {
+    using M = MomentRing;
+    const int n = listed_, w = grid_.width;
+    if (n == 0) return;
+    const int* list_u = list_u_.data();
+    const int* list_r = list_r_.data();
+    // Entry k of row c at c * s + k.
+    double* m = listed_moments_.data();
+    const int s = listed_stride_;
+    for (int k = 0; k < n; ++k) {
+      const int u = list_u[k], r = list_r[k];
+      const int bu0 = std::max(0, u - r), bu1 = std::min(w - 1, u + r) + 1;
+      // Table rows max(0, v - r) and min(h, v + r + 1).
+      const double* top = table_rows_[r_max_ - r];
+      const double* bottom = table_rows_[r_max_ + r + 1];
+      for (int c = 0; c < M::kChannels; ++c) {
+        const double* t = top + c * stride;
+        const double* b = bottom + c * stride;
+        m[c * s + k] = b[bu1] - b[bu0] - t[bu1] + t[bu0];
       }
+      m[kSupport * s + k] = min_support_[r];
+      m[kX * s + k] = in.x[u];
+      m[kY * s + k] = in.y[u];
+      m[kZ * s + k] = in.z[u];
+    }
+    double* state = listed_state_.data();
+    float *x = listed_normal_.data(), *y = x + w, *z = y + w;
+    FitWindows<kPinhole>(m, s, any_constants_, n, state, x, y, z);
+    for (int k = 0; k < n; ++k) {
+      const int u = list_u[k];
+      normal_[u] = x[k];
+      normal_[w + u] = y[k];
+      normal_[2 * w + u] = z[k];
+      has_[u] = state[k] == 1.0;
+      if (state[k] == 3.0) AnyWindow(in, u, list_r[k], stride);
     }
   }
 
@@ -502,12 +601,68 @@ class WindowFit {
     }
   }
 
+  // Rows of FitListed's gathered values, stride apart: the nine moments,
+  // then these.
+  enum { kSupport = MomentRing::kChannels, kX, kY, kZ, kListed };
+
+  // AnyWindow for listed windows (moments and points gathered in rows of m,
+  // see kListed), in a loop that vectorises, with the same arithmetic:
+  // state[j] 1 with the normal's components, 2 for none, or 3 where
+  // AnyWindow would call Determined or the normal's length is extreme
+  // (AnyWindow decides).
+  template <bool kPinhole>
+  RANGEBREP_SIMD_CLONES static void FitWindows(const double* __restrict m,
+                                               int stride, const Constants& f,
+                                               int n, double* __restrict state,
+                                               float* __restrict ox,
+                                               float* __restrict oy,
+                                               float* __restrict oz) {
+    using M = MomentRing;
+    const double* __restrict m0 = m + M::kN * stride;
+    const double* __restrict m1 = m + M::kU * stride;
+    const double* __restrict m2 = m + M::kV * stride;
+    const double* __restrict m3 = m + M::kUU * stride;
+    const double* __restrict m4 = m + M::kUV * stride;
+    const double* __restrict m5 = m + M::kVV * stride;
+    const double* __restrict m6 = m + M::kW * stride;
+    const double* __restrict m7 = m + M::kUW * stride;
+    const double* __restrict m8 = m + M::kVW * stride;
+    const double* __restrict support = m + kSupport * stride;
+    const double* __restrict px = m + kX * stride;
+    const double* __restrict py = m + kY * stride;
+    const double* __restrict pz = m + kZ * stride;
+    for (int j = 0; j < n; ++j) {
+      const double count = m0[j];
+      double nx, ny, nz, det;
+      const double sq =
+          Plane<kPinhole>(count, m1[j], m2[j], m3[j], m4[j], m5[j], m6[j],
+                          m7[j], m8[j], f, &nx, &ny, &nz, &det);
+      const double threshold = 1e-3 * sq * 0.25;
+      const double q = count * (m3[j] + m5[j]);
+      const double length2 = nx * nx + ny * ny + nz * nz;
+      const double clear =
+          ((det - threshold > 1e-14 * q * q) & Normalisable(length2)) ? 1.0
+                                                                      : 3.0;
+      state[j] = count < support[j] ? 2.0 : clear;
+      const double inverse = InverseSqrt(length2);
+      nx *= inverse;
+      ny *= inverse;
+      nz *= inverse;
+      const double facing =
+          kPinhole ? -(nx * px[j] + ny * py[j] + nz * pz[j]) : -nz;
+      const double sign = facing < 0.0 ? -1.0 : 1.0;
+      ox[j] = static_cast<float>(sign * nx);
+      oy[j] = static_cast<float>(sign * ny);
+      oz[j] = static_cast<float>(sign * nz);
+    }
+  }
+
   // AnyWindow for a run of full-radius windows inside the image, in a loop
   // that vectorises, with the same arithmetic: state[j] 1 with the normal's
   // components, 2 for none, or 3 when the determinant test is too close to
   // call here or the normal's length is extreme (AnyWindow decides).
   template <bool kPinhole>
-  RANGEBREP_SIMD_CLONES static void FitWindows(
+  RANGEBREP_SIMD_CLONES static void FitRunWindows(
       const Corners& s, const Constants& f, const double* __restrict px,
       const double* __restrict py, const double* __restrict pz, int n,
       double* __restrict state, float* __restrict ox, float* __restrict oy,
@@ -608,7 +763,7 @@ class WindowFit {
   // thesis's form) multiplied out: the same plane, without the divisions.
   void AnyWindow(const RowInput& in, int u, int r, int stride) {
     using M = MomentRing;
-    const int w = grid_.width, v = in.v;
+    const int w = grid_.width;
     const int bu0 = std::max(0, u - r), bu1 = std::min(w - 1, u + r) + 1;
     // Table rows max(0, v - r) and min(h, v + r + 1).
     const double* top = table_rows_[r_max_ - r];
@@ -657,11 +812,10 @@ class WindowFit {
     const double facing =
         pinhole ? -(nx * in.x[u] + ny * in.y[u] + nz * in.z[u]) : -nz;
     const double sign = facing < 0.0 ? -1.0 : 1.0;
-    const int i = grid_.Index(u, v);
-    map_.normal_cam[i] = Eigen::Vector3f(static_cast<float>(sign * nx),
-                                         static_cast<float>(sign * ny),
-                                         static_cast<float>(sign * nz));
-    map_.has_normal[i] = 1;
+    normal_[u] = static_cast<float>(sign * nx);
+    normal_[w + u] = static_cast<float>(sign * ny);
+    normal_[2 * w + u] = static_cast<float>(sign * nz);
+    has_[u] = 1;
   }
 
   // The thesis's test det > 1e-3 (tr / 2)^2 on the moments divided by n,
@@ -705,8 +859,20 @@ class WindowFit {
   // Per column of a run, see RunOfWindows (state is a double, as the loops
   // that set it vectorise only in one width).
   std::vector<double> state_;
-  std::vector<uint8_t> run_, rest_;        // see Row
-  std::vector<float> normal_;              // x, y, z of a run
+  std::vector<uint8_t> run_, rest_, other_;  // see Row, RunOfWindows
+  // The row's normals (x, y, z rows, width apart) where has_ is set.
+  std::vector<uint8_t> has_;
+  std::vector<float> normal_;
+  // The windows FitListed fits: columns, radii, gathered values (see
+  // kListed) and results.
+  std::vector<int> list_u_, list_r_;
+  int listed_ = 0;
+  // Rows of listed_moments_, not a multiple of 4 KiB apart (stores that are
+  // would be taken as overlapping later loads).
+  int listed_stride_;
+  std::vector<double> listed_moments_;
+  std::vector<double> listed_state_;
+  std::vector<float> listed_normal_;
   std::vector<const double*> table_rows_;  // see Row
   std::vector<int> min_support_;           // per radius
 };
@@ -761,15 +927,22 @@ std::vector<NormalMap> EstimateNormals(const PointGrid& grid,
   for (NormalMap& map : maps) {
     map.width = grid.width;
     map.height = grid.height;
-    // Zeroed as floats (a Vector3f is three packed floats): the assign
-    // loop is slower than memset.
-    static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "packed");
+    // Not zeroed: the least-squares sweep stores every row whole.
     map.normal_cam.resize(n);
-    if (n > 0) std::memset(map.normal_cam[0].data(), 0, 3 * n * sizeof(float));
-    map.has_normal.assign(n, 0);
+    map.has_normal.resize(n);
   }
+  // Zeroed as floats (a Vector3f is three packed floats): the assign loop
+  // is slower than memset.
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "packed");
+  auto zero_normals = [&] {
+    for (NormalMap& map : maps) {
+      if (n > 0)
+        std::memset(map.normal_cam[0].data(), 0, 3 * n * sizeof(float));
+    }
+  };
   if (maps.empty() || n == 0) return maps;
   if (options.method == NormalMethod::kGradient) {
+    zero_normals();
     std::vector<uint8_t> usable(n);
     for (size_t i = 0; i < n; ++i)
       usable[i] = grid.valid[i] && !jumps.is_jump[i];
@@ -777,7 +950,10 @@ std::vector<NormalMap> EstimateNormals(const PointGrid& grid,
     return maps;
   }
   const double w_scale = DepthScale(grid, jumps);
-  if (!(w_scale > 0.0)) return maps;  // no usable pixel
+  if (!(w_scale > 0.0)) {  // no usable pixel
+    zero_normals();
+    return maps;
+  }
   const int w = grid.width, h = grid.height;
   MomentRing ring(grid, r_max, w_scale);
   JumpDistance distance(jumps, r_max + 1);
