@@ -655,30 +655,34 @@ class Segmenter {
   // passes (seeds never move).
   void SettleBorders() {
     const int w = grid_.width;
+    // One byte per label (0: none) for the test of every neighbour.
+    std::vector<uint8_t> has_plane(fits_.size() + 1, 0);
+    for (size_t k = 0; k < fits_.size(); ++k) has_plane[k + 1] = fits_[k].ok;
+    const uint8_t* bits = bits_.data();
+    const Eigen::Vector3d* points = grid_.point_cam.data();
+    int* label = grown_.data();
     std::vector<std::pair<int, int>> moves;
     for (int pass = 0; pass < options_.border_passes; ++pass) {
       moves.clear();
       for (int p : growth_.grown()) {
-        const int l = grown_[p];
-        if (l <= 0 || !fits_[l - 1].ok) continue;
-        const Eigen::Vector3d& point = grid_.point_cam[p];
+        const int l = label[p];
+        if (l <= 0 || !has_plane[l]) continue;
         double nearest = -1.0;
         int nearest_label = l;
-        ForNeighbours(p, w, bits_[p], [&](int q) {
-          const int m = grown_[q];
-          if (m <= 0 || m == l || m == nearest_label || !fits_[m - 1].ok) {
-            return;
-          }
+        ForNeighbours(p, w, bits[p], [&](int q) {
+          const int m = label[q];
+          if (m <= 0 || m == l || m == nearest_label || !has_plane[m]) return;
           if (nearest < 0.0) {
-            nearest = std::abs(fits_[l - 1].plane.SignedDistance(point));
+            nearest = std::abs(fits_[l - 1].plane.SignedDistance(points[p]));
           }
-          const double d = std::abs(fits_[m - 1].plane.SignedDistance(point));
+          const double d =
+              std::abs(fits_[m - 1].plane.SignedDistance(points[p]));
           if (d < nearest) nearest = d, nearest_label = m;
         });
         if (nearest_label != l) moves.push_back({p, nearest_label});
       }
       if (moves.empty()) break;
-      for (const auto& [p, m] : moves) grown_[p] = m;
+      for (const auto& [p, m] : moves) label[p] = m;
     }
   }
 
@@ -787,14 +791,19 @@ class Segmenter {
     renumber[0] = 0;
     int* label = grown_.data();
     const int n = n_;
+    // Labels come in runs along the rows: a run's new label is looked up once.
+    int last = 0, last_renumbered = 0;
     for (int i = 0; i < n; ++i) {
       const int l = label[i];
-      if (renumber[l] == kUnseen) {
-        renumber[l] = count[l] < min_pixels_ || !fits_[l - 1].ok
-                          ? 0
-                          : NewRegion(l, count[l]);
+      if (l != last) {
+        if (renumber[l] == kUnseen) {
+          renumber[l] = count[l] < min_pixels_ || !fits_[l - 1].ok
+                            ? 0
+                            : NewRegion(l, count[l]);
+        }
+        last = l, last_renumbered = renumber[l];
       }
-      label[i] = renumber[l];
+      label[i] = last_renumbered;
     }
   }
 

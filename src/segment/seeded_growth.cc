@@ -19,7 +19,8 @@ uint64_t Taken8(const uint8_t* cell) {
 SeededGrowth::SeededGrowth(const PointGrid& grid)
     : grid_(grid),
       margin_(grid.width + 8),
-      cell_(grid.valid.size() + 2 * margin_, kTaken) {
+      cell_(grid.valid.size() + 2 * margin_, kTaken),
+      queued_by_(new int[grid.valid.size()]) {
   const int n = static_cast<int>(grid.valid.size());
   const uint8_t* valid = grid.valid.data();
   uint8_t* cell = cell_.data() + margin_;
@@ -65,12 +66,15 @@ void SeededGrowth::Run(const std::vector<uint8_t>& bits,
   Bucket* buckets = buckets_;
   const GrowthPlane* plane = planes.data();
   const uint8_t* bits_of = bits.data();
-  auto offer = [cell, points, buckets, plane, bits_of, w, &lowest](int p,
-                                                                   int l) {
+  int* queued_by = queued_by_.get();
+  auto offer = [cell, queued_by, points, buckets, plane, bits_of, w, &lowest](
+                   int p, int l) {
     const GrowthPlane& g = plane[l - 1];
     ForNeighbours(p, w, bits_of[p], [&](int q) {
       const int c = cell[q];
       if (c == kTaken) return;
+      // Queued by l already: the same key again, no nearer.
+      if (c != kFree && queued_by[q] == l) return;
       const double distance = std::abs(g.plane.SignedDistance(points[q]));
       if (!(distance * g.inverse_tolerance <= 1.0)) return;
       const double rank = distance * g.inverse_rank_distance;
@@ -79,6 +83,7 @@ void SeededGrowth::Run(const std::vector<uint8_t>& bits,
       // takes q first.
       if (key + 1 >= c) return;
       cell[q] = static_cast<uint8_t>(key + 1);
+      queued_by[q] = l;
       buckets[key].entries.push_back({q, l});
       lowest = std::min(lowest, key);
     });

@@ -8,6 +8,7 @@
 #define RANGEBREP_SEGMENT_SEEDED_GROWTH_H_
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "rangebrep/point_grid.h"
@@ -68,6 +69,9 @@ class SeededGrowth {
   Bucket buckets_[kBuckets];
   std::vector<int> grown_;
   std::vector<uint8_t> cell_;  // one per pixel, after a margin
+  // The label of the entry with the lowest key queued for each pixel, read
+  // only where its cell holds that key (so never zeroed).
+  std::unique_ptr<int[]> queued_by_;
 };
 
 }  // namespace rangebrep::segment_internal
