@@ -179,6 +179,43 @@ TEST(Adjacency, RoofAndJumpBordersAreTold) {
             (std::set<std::pair<int, int>>{{std::min(b, c), std::max(b, c)}}));
 }
 
+TEST(FillSpeckle, RunsInsideARegionJoinIt) {
+  // Two regions side by side on 12 x 6; speckle: a run of three inside
+  // region 1, a pixel on the border (3 of region 1, 5 of region 2 around
+  // it), and one in a corner of no data that stays out (a labelled
+  // neighbour: fewer than half).
+  Segmentation seg;
+  seg.width = 12;
+  seg.height = 6;
+  seg.labels.assign(12 * 6, 0);
+  for (int v = 0; v < 6; ++v) {
+    for (int u = 0; u < 12; ++u) seg.labels[v * 12 + u] = u < 6 ? 1 : 2;
+  }
+  seg.regions.resize(2);
+  std::vector<uint8_t> speckle(12 * 6, 0);
+  for (int u = 1; u <= 3; ++u) {
+    speckle[2 * 12 + u] = 1;
+    seg.labels[2 * 12 + u] = 0;
+  }
+  speckle[4 * 12 + 6] = 1;
+  seg.labels[4 * 12 + 6] = 0;
+  for (int i : {0, 1, 12, 13}) {  // the corner: no data but the speckle
+    seg.labels[i] = 0;
+  }
+  speckle[0] = 1;
+  FillSpeckle(speckle, 3, &seg);
+  for (int u = 1; u <= 3; ++u) EXPECT_EQ(seg.labels[2 * 12 + u], 1) << u;
+  EXPECT_EQ(seg.labels[4 * 12 + 6], 2);
+  EXPECT_EQ(seg.labels[0], 0);  // only 1 labelled neighbour of 3
+  EXPECT_EQ(seg.regions[0].pixel_count, 3);
+  EXPECT_EQ(seg.regions[1].pixel_count, 1);
+  // No passes, no change.
+  Segmentation none = seg;
+  none.labels[2 * 12 + 1] = 0;
+  FillSpeckle(speckle, 0, &none);
+  EXPECT_EQ(none.labels[2 * 12 + 1], 0);
+}
+
 TEST(RegionOptions, CheckRefusesNonsense) {
   RegionOptions options;
   options.merge_rms_factor = 0.5;

@@ -48,10 +48,9 @@ BigFaces Score(const std::string& prefix) {
 // Scenes where some large face is not found yet, with how many are: the
 // test holds them to that, so a change can only make them better.
 // (The bundled and the shared scenes of one name are different scenes.)
-const std::map<std::string, int> kBundledShortfall = {
-    {"two_on_floor", 3}, {"occlusion", 1}, {"demo", 1}};
-const std::map<std::string, int> kSharedShortfall = {
-    {"two_on_floor", 2}, {"occlusion", 1}, {"hull12", 1}};
+const std::map<std::string, int> kBundledShortfall = {{"two_on_floor", 1}};
+const std::map<std::string, int> kSharedShortfall = {{"two_on_floor", 1},
+                                                     {"hull12", 1}};
 
 void Expect(const std::map<std::string, int>& shortfall,
             const std::string& name, const BigFaces& faces) {
@@ -82,15 +81,16 @@ TEST(SegmentationScenes, BundledScenes) {
   EXPECT_GE(scenes, 12);
 }
 
-// Grown pixels (not seeds) beside another region that lie nearer its
-// plane than their own region's.
-int NearerTheNeighbour(const PointGrid& grid, const Segmentation& seg) {
+// Grown pixels (not seeds, nor speckle) beside another region that lie
+// nearer its plane than their own region's.
+int NearerTheNeighbour(const PointGrid& grid, const SegmentationResult& r) {
+  const Segmentation& seg = r.segmentation;
   int n = 0;
   const int w = grid.width;
   for (int v = 0; v < grid.height; ++v) {
     for (int u = 0; u < w; ++u) {
       const int p = v * w + u, l = seg.labels[p];
-      if (l == 0 || seg.labels_shrunk[p] != 0) continue;
+      if (l == 0 || seg.labels_shrunk[p] != 0 || r.speckle[p]) continue;
       const Eigen::Vector3d& x = grid.point_cam[p];
       const double own = std::abs(seg.regions[l - 1].plane.SignedDistance(x));
       bool nearer = false;
@@ -118,9 +118,8 @@ TEST(SegmentationScenes, BordersSettleOnTheNearerPlane) {
   unsettled.regions.border_passes = 0;
   settled.regions.border_passes = 100;
   const int before =
-      NearerTheNeighbour(grid, SegmentPointGrid(grid, unsettled).segmentation);
-  const int after =
-      NearerTheNeighbour(grid, SegmentPointGrid(grid, settled).segmentation);
+      NearerTheNeighbour(grid, SegmentPointGrid(grid, unsettled));
+  const int after = NearerTheNeighbour(grid, SegmentPointGrid(grid, settled));
   EXPECT_GT(before, 0);
   EXPECT_LT(after, before / 10) << before;
 }

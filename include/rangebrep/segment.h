@@ -87,6 +87,14 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
                             const std::vector<SurfaceScale>& scales,
                             const RegionOptions& options = {});
 
+// Speckle pixels (FindSpeckle: wrong depths, missing data for the edge maps
+// and the regions) join the region that holds most of their 8 neighbours,
+// at least four, for up to passes rounds, so that runs a few pixels long
+// fill from both ends: a label image says which face a pixel sees, and a
+// wrong depth still sees one. Updates the regions' pixel counts.
+void FillSpeckle(const std::vector<uint8_t>& speckle, int passes,
+                 Segmentation* segmentation);
+
 enum class BorderKind { kRoof, kJump, kBoth };
 
 struct RegionAdjacency {

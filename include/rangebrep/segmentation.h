@@ -16,6 +16,8 @@ namespace rangebrep {
 
 struct SegmentationOptions {
   DespeckleOptions despeckle;
+  // Rounds of FillSpeckle after the regions (0: speckle stays unlabelled).
+  int speckle_fill_passes = 3;
   JumpEdgeOptions jumps;
   // Normals and roof edges at each of these windows, coarse to fine
   // (normals.window is replaced by each in turn).

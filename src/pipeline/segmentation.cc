@@ -26,6 +26,10 @@ class Stopwatch {
 
 void SegmentationOptions::Check() const {
   despeckle.Check();
+  if (speckle_fill_passes < 0 || speckle_fill_passes > 100) {
+    throw std::invalid_argument(
+        "segmentation: speckle_fill_passes must be 0 to 100");
+  }
   jumps.Check();
   if (normal_windows.empty()) {
     throw std::invalid_argument("segmentation: no normal window given");
@@ -47,8 +51,8 @@ SegmentationResult SegmentPointGrid(const PointGrid& input_grid,
   options.Check();
   SegmentationResult r;
   Stopwatch clock;
-  // Every stage sees the speckle as missing data: wrong depths belong to no
-  // face, and a label image says which pixels one plane explains.
+  // Every stage sees the speckle as missing data; the regions take it back
+  // at the end.
   r.speckle = FindSpeckle(input_grid, options.despeckle);
   const PointGrid grid = WithoutSpeckle(input_grid, r.speckle);
   r.timings.despeckle_ms = clock.LapMs();
@@ -67,6 +71,7 @@ SegmentationResult SegmentPointGrid(const PointGrid& input_grid,
   }
   r.timings.roofs_ms = clock.LapMs();
   r.segmentation = SegmentRegions(grid, r.jumps, r.scales, options.regions);
+  FillSpeckle(r.speckle, options.speckle_fill_passes, &r.segmentation);
   r.timings.regions_ms = clock.LapMs();
   r.adjacency = FindAdjacency(grid, r.jumps, r.segmentation, options.adjacency);
   r.timings.adjacency_ms = clock.LapMs();
