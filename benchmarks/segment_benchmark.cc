@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "rangebrep/despeckle.h"
 #include "rangebrep/io.h"
 #include "rangebrep/point_grid.h"
 #include "rangebrep/segmentation.h"
@@ -57,6 +58,13 @@ const PointGrid* Input(int which) {
     return;                                                               \
   }
 
+void BM_Despeckle(benchmark::State& state) {
+  REQUIRE_INPUT(state, grid);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(WithoutSpeckle(*grid, FindSpeckle(*grid)));
+  }
+}
+
 void BM_JumpEdges(benchmark::State& state) {
   REQUIRE_INPUT(state, grid);
   for (auto _ : state) benchmark::DoNotOptimize(DetectJumpEdges(*grid));
@@ -102,6 +110,7 @@ void BM_Segmentation(benchmark::State& state) {
 }
 
 // Arg 0: ABW 512x512; arg 1: synthetic 640x480.
+BENCHMARK(BM_Despeckle)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_JumpEdges)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Normals)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RoofEdges)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
