@@ -6,13 +6,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <map>
 #include <memory>
 #include <numeric>
 #include <queue>
-#include <set>
 #include <stdexcept>
 #include <tuple>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -338,17 +337,18 @@ double MergeCost(const RegionFit& a, const RegionFit& b, double noise,
   return differ == 0;
 }
 
-// Which labels touch which, as 4-neighbours.
-std::vector<std::set<int>> TouchingLabels(const std::vector<int>& labels, int w,
-                                          int h, size_t label_count) {
-  std::vector<std::set<int>> neighbours(label_count + 1);
+// Which labels touch which, as 4-neighbours: for each label, the others,
+// ascending.
+std::vector<std::vector<int>> TouchingLabels(const std::vector<int>& labels,
+                                             int w, int h, size_t label_count) {
+  std::vector<std::vector<int>> neighbours(label_count + 1);
   // Borders run along rows and columns: a pair just seen is not looked up.
   int last[2][2] = {{0, 0}, {0, 0}};
   auto touch = [&](int dir, int a, int b) {
     if (b <= 0 || b == a || (last[dir][0] == a && last[dir][1] == b)) return;
     last[dir][0] = a, last[dir][1] = b;
-    neighbours[a].insert(b);
-    neighbours[b].insert(a);
+    neighbours[a].push_back(b);
+    neighbours[b].push_back(a);
   };
   for (int v = 0; v < h; ++v) {
     const int* row = labels.data() + static_cast<size_t>(v) * w;
@@ -368,7 +368,23 @@ std::vector<std::set<int>> TouchingLabels(const std::vector<int>& labels, int w,
     }
     for (; u < w; ++u) pixel(u);
   }
+  for (std::vector<int>& list : neighbours) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+  }
   return neighbours;
+}
+
+// Adds x to the ascending list, if not there.
+void InsertSorted(std::vector<int>& list, int x) {
+  const auto at = std::lower_bound(list.begin(), list.end(), x);
+  if (at == list.end() || *at != x) list.insert(at, x);
+}
+
+// Removes x from the ascending list, if there.
+void EraseSorted(std::vector<int>& list, int x) {
+  const auto at = std::lower_bound(list.begin(), list.end(), x);
+  if (at != list.end() && *at == x) list.erase(at);
 }
 
 // Agglomerative merging over the region adjacency graph: the pair with the
@@ -377,7 +393,7 @@ std::vector<std::set<int>> TouchingLabels(const std::vector<int>& labels, int w,
 void MergeCoplanarRegions(const PointGrid& grid, const std::vector<int>& labels,
                           double noise, const RegionOptions& options,
                           std::vector<RegionFit>& fits, UnionFind& sets) {
-  std::vector<std::set<int>> neighbours =
+  std::vector<std::vector<int>> neighbours =
       TouchingLabels(labels, grid.width, grid.height, fits.size());
   struct Candidate {
     double cost;
@@ -388,7 +404,11 @@ void MergeCoplanarRegions(const PointGrid& grid, const std::vector<int>& labels,
   };
   std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue;
   std::vector<int> version(fits.size() + 1, 0);
-  std::map<std::pair<int, int>, std::pair<int, int>> seen_versions;
+  // The versions of a and b when the pair was last queued, by a << 32 | b.
+  std::unordered_map<uint64_t, std::pair<int, int>> seen_versions;
+  auto pair_key = [](int a, int b) {
+    return static_cast<uint64_t>(a) << 32 | static_cast<uint32_t>(b);
+  };
   RegionFit merged;
   auto push = [&](int a, int b) {
     if (a > b) std::swap(a, b);
@@ -396,7 +416,7 @@ void MergeCoplanarRegions(const PointGrid& grid, const std::vector<int>& labels,
     const double cost = MergeCost(fits[a - 1], fits[b - 1], noise, options,
                                   grid.camera, &merged);
     if (cost > 1.0) return;
-    seen_versions[{a, b}] = {version[a], version[b]};
+    seen_versions[pair_key(a, b)] = {version[a], version[b]};
     queue.push({cost, a, b});
   };
   for (size_t a = 1; a < neighbours.size(); ++a) {
@@ -404,11 +424,12 @@ void MergeCoplanarRegions(const PointGrid& grid, const std::vector<int>& labels,
       if (static_cast<int>(a) < b) push(static_cast<int>(a), b);
     }
   }
+  std::vector<int> roots;
   while (!queue.empty()) {
     const Candidate c = queue.top();
     queue.pop();
     if (sets.Find(c.a) != c.a || sets.Find(c.b) != c.b) continue;
-    if (seen_versions[{c.a, c.b}] !=
+    if (seen_versions[pair_key(c.a, c.b)] !=
         std::make_pair(version[c.a], version[c.b])) {
       continue;  // a newer cost for this pair is queued, or none is valid
     }
@@ -420,17 +441,18 @@ void MergeCoplanarRegions(const PointGrid& grid, const std::vector<int>& labels,
     const int other = root == c.a ? c.b : c.a;
     fits[root - 1] = merged;
     ++version[root];
-    for (int n : neighbours[other]) {
-      if (n != root) neighbours[root].insert(n);
-    }
-    neighbours[root].erase(other);
-    std::set<int> roots;
-    for (int n : neighbours[root]) roots.insert(sets.Find(n));
-    roots.erase(root);
+    // The neighbours of both, as roots, but for root itself.
+    roots.clear();
+    for (int n : neighbours[root]) roots.push_back(sets.Find(n));
+    for (int n : neighbours[other]) roots.push_back(sets.Find(n));
+    std::sort(roots.begin(), roots.end());
+    roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
+    EraseSorted(roots, root);
     neighbours[root] = roots;
+    std::vector<int>().swap(neighbours[other]);
     for (int n : roots) {
-      neighbours[n].erase(other);
-      neighbours[n].insert(root);
+      EraseSorted(neighbours[n], other);
+      InsertSorted(neighbours[n], root);
       push(root, n);
     }
   }
@@ -505,11 +527,17 @@ void FillGaps(const PointGrid& grid, const std::vector<uint8_t>& bits,
 }
 
 // Puts the pixels of the image (of n pixels) that pixels lists from index
-// from on in scan order.
-void ToScanOrder(int n, size_t from, PixelList& pixels) {
+// from on in scan order, calling visit(p) for each in that order.
+template <typename Visit>
+void ToScanOrder(int n, size_t from, PixelList& pixels, Visit&& visit) {
   const size_t count = pixels.size() - from;
-  if (count * 32 < static_cast<size_t>(n)) {
+  // A bitmap costs a word per 64 pixels of the image, a sort some per pixel
+  // listed and level.
+  if (count * 256 < static_cast<size_t>(n)) {
     std::sort(pixels.begin() + from, pixels.end());
+    for (const int* p = pixels.begin() + from; p != pixels.end(); ++p) {
+      visit(*p);
+    }
     return;
   }
   // Many: mark them in a bitmap, read it back in order.
@@ -520,7 +548,9 @@ void ToScanOrder(int n, size_t from, PixelList& pixels) {
   int* out = pixels.data() + from;
   for (size_t word = 0; word < marked.size(); ++word) {
     for (uint64_t bits = marked[word]; bits != 0; bits &= bits - 1) {
-      *out++ = static_cast<int>(word * 64) + LowestBit(bits);
+      const int p = static_cast<int>(word * 64) + LowestBit(bits);
+      *out++ = p;
+      visit(p);
     }
   }
 }
@@ -662,27 +692,48 @@ class Segmenter {
     const Eigen::Vector3d* points = grid_.point_cam.data();
     int* label = grown_.data();
     std::vector<std::pair<int, int>> moves;
+    // Where p goes (its own label if it stays): a function of its label and
+    // its neighbours' only.
+    auto destination = [&](int p) {
+      const int l = label[p];
+      if (l <= 0 || !has_plane[l]) return l;
+      double nearest = -1.0;
+      int nearest_label = l;
+      ForNeighbours(p, w, bits[p], [&](int q) {
+        const int m = label[q];
+        if (m <= 0 || m == l || m == nearest_label || !has_plane[m]) return;
+        if (nearest < 0.0) {
+          nearest = std::abs(fits_[l - 1].plane.SignedDistance(points[p]));
+        }
+        const double d = std::abs(fits_[m - 1].plane.SignedDistance(points[p]));
+        if (d < nearest) nearest = d, nearest_label = m;
+      });
+      return nearest_label;
+    };
+    auto consider = [&](int p) {
+      const int m = destination(p);
+      if (m != label[p]) moves.push_back({p, m});
+    };
+    // The first pass looks at every grown pixel; a later one only where a
+    // label changed in the pass before, at the moved pixels and their
+    // neighbours (elsewhere nothing it depends on changed, and it stayed).
+    std::vector<int> changed;
     for (int pass = 0; pass < options_.border_passes; ++pass) {
       moves.clear();
-      for (int p : growth_.grown()) {
-        const int l = label[p];
-        if (l <= 0 || !has_plane[l]) continue;
-        double nearest = -1.0;
-        int nearest_label = l;
-        ForNeighbours(p, w, bits[p], [&](int q) {
-          const int m = label[q];
-          if (m <= 0 || m == l || m == nearest_label || !has_plane[m]) return;
-          if (nearest < 0.0) {
-            nearest = std::abs(fits_[l - 1].plane.SignedDistance(points[p]));
-          }
-          const double d =
-              std::abs(fits_[m - 1].plane.SignedDistance(points[p]));
-          if (d < nearest) nearest = d, nearest_label = m;
-        });
-        if (nearest_label != l) moves.push_back({p, nearest_label});
+      if (pass == 0) {
+        for (int p : growth_.grown()) consider(p);
+      } else {
+        for (int p : changed) {
+          // Seeds never move (labelled pixels that are not grown ones).
+          if (!growth_.Seeded(p)) consider(p);
+          ForNeighbours(p, w, bits[p], [&](int q) {
+            if (!growth_.Seeded(q)) consider(q);
+          });
+        }
       }
       if (moves.empty()) break;
-      for (const auto& [p, m] : moves) label[p] = m;
+      changed.clear();
+      for (const auto& [p, m] : moves) label[p] = m, changed.push_back(p);
     }
   }
 
@@ -699,15 +750,14 @@ class Segmenter {
     const std::vector<int>* fit_labels = &grown_;
     std::vector<int> core;
     if (options_.shrink_passes == 0) {
-      ToScanOrder(n_, from, seed_pixels_);
       int* seed = seeds_.data();
       const int* grown = grown_.data();
-      for (size_t k = from; k < seed_pixels_.size(); ++k) {
-        const int p = seed_pixels_[k];
+      int* seed_counts = seed_counts_.data();
+      ToScanOrder(n_, from, seed_pixels_, [&](int p) {
         seed[p] = grown[p];
-        ++seed_counts_[grown[p]];
+        ++seed_counts[grown[p]];
         growth_.Seed(p);
-      }
+      });
     } else {
       core = ShrunkSeeds(first_label);
       fit_labels = &core;

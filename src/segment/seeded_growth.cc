@@ -46,8 +46,11 @@ void SeededGrowth::ForBorders(const uint8_t* bits, Offer&& offer) const {
     if (seed == 0) continue;
     const uint64_t around = Taken8(cell + p - 1) & Taken8(cell + p + 1) &
                             Taken8(cell + p - w) & Taken8(cell + p + w);
-    if ((seed & ~around) == 0) continue;
-    for (int k = p; k < p + 8; ++k) offer(k);
+    // Only the seeds with a neighbour not taken: offer does nothing for the
+    // others (nor for pixels without a seed label), and these go in order.
+    for (uint64_t border = seed & ~around; border != 0; border &= border - 1) {
+      offer(p + LowestBit(border) / 8);
+    }
   }
   for (int k = n / 8 * 8; k < n; ++k) offer(k);
 }

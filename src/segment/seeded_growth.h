@@ -36,6 +36,8 @@ class SeededGrowth {
   // The seeds change only through these: p gets a seed label, or loses it.
   void Seed(int p) { cell_[margin_ + p] = kTaken; }
   void Unseed(int p) { cell_[margin_ + p] = kFree; }
+  // Whether p is a seed or invalid (between runs).
+  bool Seeded(int p) const { return cell_[margin_ + p] == kTaken; }
 
   // labels holds the seeds on entry (0 = free; label l has planes[l - 1]) and
   // the grown regions on return. bits: PixelBits of the grid.
