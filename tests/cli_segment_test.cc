@@ -120,9 +120,9 @@ TEST(SegcompCli, TableOfTheSharedAbwImages) {
   const double truth = std::stod(m[1]), correct = std::stod(m[2]),
                angle = std::stod(m[3]);
   EXPECT_NEAR(truth, 19.2, 0.05);
-  // Where the method stands now (issue 3 asks for 0.90 of the regions):
-  // a regression guard, not the goal.
-  EXPECT_GE(correct / truth, 0.89) << report;
+  // Issue 3's targets: 0.90 of the true regions correct (met by one
+  // region: 173 of 192), mean angle at most 1.5 degrees.
+  EXPECT_GE(correct / truth, 0.90) << report;
   EXPECT_LE(angle, 1.5) << report;
 }
 

@@ -235,6 +235,9 @@ TEST(RegionOptions, CheckRefusesNonsense) {
   options = RegionOptions();
   options.border_passes = -1;
   EXPECT_THROW(options.Check(), std::invalid_argument);
+  options = RegionOptions();
+  options.grow_max_rough_sigmas = 0.5;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
   EXPECT_NO_THROW(RegionOptions().Check());
 }
 

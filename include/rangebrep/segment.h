@@ -50,6 +50,8 @@ struct RegionOptions {
   // sigma the larger of the fit's rms and the depth noise, measured along
   // the ray at the region's centroid.
   double grow_distance_sigmas = 5.0;
+  // ... the fit's rms along the ray counting up to this many noise sigmas.
+  double grow_max_rough_sigmas = 6.0;
   // Then grown pixels beside another region move to the one whose plane
   // they lie nearer, for this many passes.
   int border_passes = 2;

@@ -765,9 +765,13 @@ class Segmenter {
       const double cosine =
           std::max(0.05, std::abs(f.plane.normal_cam.dot(ray)));
       // Along the ray at the centroid, then as a distance from the plane.
+      // The fit's rms along the ray counts up to grow_max_rough_sigmas noise
+      // sigmas: an edge-on face's rms (its mixed pixels) over a cosine near
+      // 0 would otherwise let it reach across every face beside its line.
+      const double rough_ray = std::min(
+          f.rms / cosine, options_.grow_max_rough_sigmas * jumps_.noise_sigma);
       const double tolerance = options_.grow_distance_sigmas *
-                               std::max(f.rms / cosine, jumps_.noise_sigma) *
-                               cosine;
+                               std::max(rough_ray, jumps_.noise_sigma) * cosine;
       // Rough regions (warped faces, or two faces no merge should have
       // joined) reach farther, but do not rank their pixels nearer for
       // it: a pixel joins first the region it lies nearest to, measured
@@ -853,6 +857,9 @@ void RegionOptions::Check() const {
       !(refit_sigmas > 0.0)) {
     throw std::invalid_argument(
         "regions: merge_rms_factor must be >= 1, grow and refit sigmas >= 0");
+  }
+  if (!(grow_max_rough_sigmas >= 1.0)) {
+    throw std::invalid_argument("regions: grow_max_rough_sigmas must be >= 1");
   }
   if (!(merge_peer_share >= 0.0) || !(merge_peer_max_sigmas >= 0.0)) {
     throw std::invalid_argument(
