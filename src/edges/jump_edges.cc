@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
@@ -12,6 +13,9 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if RANGEBREP_HAVE_AVX2_TARGET
+#include <immintrin.h>
 #endif
 
 namespace rangebrep {
@@ -36,12 +40,112 @@ class FootprintTest {
     return d > factor_ * (z / root_);  // Camera::Footprint's own arithmetic
   }
 
+  // The parameters of Exceeds for ExceedsFlat, which row loops call with
+  // them in locals.
+  bool pinhole() const { return pinhole_; }
+  double root() const { return root_; }
+  double factor() const { return factor_; }
+  double ortho_limit() const { return ortho_limit_; }
+
  private:
   bool pinhole_;
   double root_;
   double factor_;
   double ortho_limit_;
 };
+
+// FootprintTest::Exceeds without branches, the same function of d and z
+// (every comparison evaluated, the same selected), so that rows of it
+// vectorise.
+inline bool ExceedsFlat(double d, double z, bool pinhole, double root,
+                        double factor, double ortho_limit) {
+  const double lhs = d * root, rhs = factor * z;
+  const double exact_rhs = factor * (z / root);
+  const bool below = lhs<0.999 * rhs, above = lhs> 1.001 * rhs;
+  const bool exact = d > exact_rhs;
+  const bool pin = (!below) & (above | exact);
+  return pinhole ? pin : d > ortho_limit;
+}
+
+// keep[u] = whether the triple around u in [1, w - 1) is sampled (all
+// three valid, not across an obvious jump), residual[u] its second
+// difference: NoiseEstimate::AddRow's tests in a loop that vectorises.
+RANGEBREP_SIMD_CLONES void NoiseRow(const double* __restrict z,
+                                    const uint8_t* __restrict ok3, int w,
+                                    bool pinhole, double root, double factor,
+                                    double ortho_limit,
+                                    uint8_t* __restrict keep,
+                                    float* __restrict residual) {
+  for (int u = 1; u + 1 < w; ++u) {
+    const double z0 = z[u - 1], z1 = z[u], z2 = z[u + 1];
+    const bool jump =
+        ExceedsFlat(std::abs(z2 - z0), z1, pinhole, root, factor, ortho_limit);
+    keep[u] = ok3[u] & !jump;
+    residual[u] = static_cast<float>(std::abs(z0 - 2 * z1 + z2));
+  }
+}
+
+// Compact may write this many floats past the ones it keeps.
+constexpr size_t kCompactSlack = 8;
+
+// out[0..k) = the value[u] with keep[u] (0 or 1) set, in order; returns k.
+inline size_t CompactScalar(const float* value, const uint8_t* keep, int n,
+                            float* out) {
+  size_t k = 0;
+  for (int u = 0; u < n; ++u) {
+    out[k] = value[u];
+    k += keep[u];
+  }
+  return k;
+}
+
+#if RANGEBREP_HAVE_AVX2_TARGET
+// For each 8-bit mask the positions of its set bits, one a byte, in order.
+struct CompactTable {
+  uint64_t index[256];
+  CompactTable() {
+    for (int m = 0; m < 256; ++m) {
+      uint64_t packed = 0;
+      int k = 0;
+      for (int b = 0; b < 8; ++b) {
+        if (m & (1 << b)) packed |= static_cast<uint64_t>(b) << (8 * k++);
+      }
+      index[m] = packed;
+    }
+  }
+};
+
+// The same eight at a time (a permutation per eight), writing up to
+// kCompactSlack floats past the last kept one.
+__attribute__((target("avx2"))) size_t CompactAvx2(const float* value,
+                                                   const uint8_t* keep, int n,
+                                                   float* out) {
+  static const CompactTable table;
+  size_t k = 0;
+  int u = 0;
+  for (; u + 8 <= n; u += 8) {
+    const __m128i bytes =
+        _mm_loadl_epi64(reinterpret_cast<const __m128i*>(keep + u));
+    const int mask =
+        _mm_movemask_epi8(_mm_cmpgt_epi8(bytes, _mm_setzero_si128())) & 0xff;
+    const __m256i index = _mm256_cvtepu8_epi32(
+        _mm_cvtsi64_si128(static_cast<long long>(table.index[mask])));
+    _mm256_storeu_ps(
+        out + k, _mm256_permutevar8x32_ps(_mm256_loadu_ps(value + u), index));
+    k += static_cast<size_t>(__builtin_popcount(mask));
+  }
+  return k + CompactScalar(value + u, keep + u, n - u, out + k);
+}
+#endif
+
+inline size_t Compact(const float* value, const uint8_t* keep, int n,
+                      float* out) {
+#if RANGEBREP_HAVE_AVX2_TARGET
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) return CompactAvx2(value, keep, n, out);
+#endif
+  return CompactScalar(value, keep, n, out);
+}
 
 // Robust depth noise: the median absolute second difference along rows
 // (a plane's is ~0; sigma of r = z0 - 2 z1 + z2 is sqrt(6) sigma), never
@@ -53,17 +157,22 @@ class NoiseEstimate {
     residuals_.reserve(grid.valid.size() / 4);
   }
 
-  // Row v of the image: depths and validity with a one-pixel frame at -1
-  // and w. Only every second row is sampled.
-  void AddRow(int v, const double* z, const uint8_t* ok, int w) {
-    if (v % 2 != 0) return;
-    for (int u = 1; u + 1 < w; ++u) {
-      if (!(ok[u - 1] & ok[u] & ok[u + 1])) continue;
-      const double z0 = z[u - 1], z1 = z[u], z2 = z[u + 1];
-      // Skip triples across obvious jumps.
-      if (across_jump_.Exceeds(std::abs(z2 - z0), z1)) continue;
-      residuals_.push_back(static_cast<float>(std::abs(z0 - 2 * z1 + z2)));
-    }
+  // Row v of the image: depths with a one-pixel frame at -1 and w, and
+  // ok3[u] = whether u - 1, u, u + 1 are valid. Only every second row is
+  // sampled.
+  void AddRow(int v, const double* z, const uint8_t* ok3, int w) {
+    if (v % 2 != 0 || w < 3) return;
+    keep_.resize(w);
+    row_.resize(w);
+    NoiseRow(z, ok3, w, across_jump_.pinhole(), across_jump_.root(),
+             across_jump_.factor(), across_jump_.ortho_limit(), keep_.data(),
+             row_.data());
+    // Appended in order without branches.
+    const size_t old = residuals_.size();
+    residuals_.resize(old + w + kCompactSlack);
+    const size_t k = Compact(row_.data() + 1, keep_.data() + 1, w - 2,
+                             residuals_.data() + old);
+    residuals_.resize(old + k);
   }
 
   double Sigma() {
@@ -80,6 +189,8 @@ class NoiseEstimate {
   const Camera& camera_;
   FootprintTest across_jump_;
   std::vector<float> residuals_;
+  std::vector<uint8_t> keep_;  // a row's NoiseRow
+  std::vector<float> row_;
 };
 
 // magnitude[u] = float(sqrt(gu^2 + gv^2)), two at a time where SSE2 is
@@ -119,6 +230,108 @@ RANGEBREP_SIMD_CLONES void LoadRow(const Eigen::Vector3d* __restrict points,
 RANGEBREP_SIMD_CLONES void AllThree(const uint8_t* __restrict ok, int n,
                                     uint8_t* __restrict all) {
   for (int u = 0; u < n; ++u) all[u] = ok[u] & ok[u + 1] & ok[u + 2];
+}
+
+// smooth[u] = (z[u - 1] + 2 z[u]) + z[u + 1], z framed.
+RANGEBREP_SIMD_CLONES void SmoothRow(const double* __restrict z, int n,
+                                     double* __restrict smooth) {
+  for (int u = 0; u < n; ++u) smooth[u] = (z[u - 1] + 2 * z[u]) + z[u + 1];
+}
+
+// The separable Sobel / 8 of a row (depth rows above, at and below, framed;
+// smoothed rows above and below) and float(|gradient|), the sums in the
+// direct form's order. x / 8 and x * 0.125 round the same real number.
+inline void GradientRowScalar(const double* za, const double* z,
+                              const double* zb, const double* sa,
+                              const double* sb, int from, int n, double* gu,
+                              double* gv, float* magnitude) {
+  for (int u = from; u < n; ++u) {
+    const double left = (za[u - 1] + 2 * z[u - 1]) + zb[u - 1];
+    const double right = (za[u + 1] + 2 * z[u + 1]) + zb[u + 1];
+    gu[u] = (right - left) / 8;
+    gv[u] = (sb[u] - sa[u]) / 8;
+  }
+  Magnitudes(gu + from, gv + from, n - from, magnitude + from);
+}
+
+#if RANGEBREP_HAVE_AVX2_TARGET
+// The same four at a time (sqrt does not auto-vectorise with errno).
+__attribute__((target("avx2"))) void GradientRowAvx2(
+    const double* za, const double* z, const double* zb, const double* sa,
+    const double* sb, int n, double* gu, double* gv, float* magnitude) {
+  const __m256d two = _mm256_set1_pd(2.0), eighth = _mm256_set1_pd(0.125);
+  int u = 0;
+  for (; u + 4 <= n; u += 4) {
+    // The columns' sums at u - 1 and u + 1 (a lambda would not be AVX2).
+    const __m256d left = _mm256_add_pd(
+        _mm256_add_pd(_mm256_loadu_pd(za + u - 1),
+                      _mm256_mul_pd(two, _mm256_loadu_pd(z + u - 1))),
+        _mm256_loadu_pd(zb + u - 1));
+    const __m256d right = _mm256_add_pd(
+        _mm256_add_pd(_mm256_loadu_pd(za + u + 1),
+                      _mm256_mul_pd(two, _mm256_loadu_pd(z + u + 1))),
+        _mm256_loadu_pd(zb + u + 1));
+    const __m256d g_u = _mm256_mul_pd(_mm256_sub_pd(right, left), eighth);
+    const __m256d g_v = _mm256_mul_pd(
+        _mm256_sub_pd(_mm256_loadu_pd(sb + u), _mm256_loadu_pd(sa + u)),
+        eighth);
+    _mm256_storeu_pd(gu + u, g_u);
+    _mm256_storeu_pd(gv + u, g_v);
+    const __m256d m = _mm256_sqrt_pd(
+        _mm256_add_pd(_mm256_mul_pd(g_u, g_u), _mm256_mul_pd(g_v, g_v)));
+    _mm_storeu_ps(magnitude + u, _mm256_cvtpd_ps(m));
+  }
+  GradientRowScalar(za, z, zb, sa, sb, u, n, gu, gv, magnitude);
+}
+#endif
+
+void GradientRow(const double* za, const double* z, const double* zb,
+                 const double* sa, const double* sb, int n, double* gu,
+                 double* gv, float* magnitude) {
+#if RANGEBREP_HAVE_AVX2_TARGET
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) return GradientRowAvx2(za, z, zb, sa, sb, n, gu, gv, magnitude);
+#endif
+  GradientRowScalar(za, z, zb, sa, sb, 0, n, gu, gv, magnitude);
+}
+
+// A row's magnitudes into the map (0 where not valid) and what is left to
+// do one by one: flag[u] = 1 where the pixel is valid but a neighbour is
+// not (the gradient is fixed up), 2 where the 3x3 is valid and the
+// gradient passes the footprint floor (a candidate). Selects, so it
+// vectorises.
+RANGEBREP_SIMD_CLONES void ScreenRow(
+    const float* __restrict m, const double* __restrict z,
+    const uint8_t* __restrict ok, const uint8_t* __restrict ok3_above,
+    const uint8_t* __restrict ok3_mid, const uint8_t* __restrict ok3_below,
+    int n, bool pinhole, double root, double factor, double limit,
+    float* __restrict magnitude, uint8_t* __restrict flag) {
+  for (int u = 0; u < n; ++u) {
+    const bool valid = ok[u] != 0;
+    const bool all = (ok3_above[u] & ok3_mid[u] & ok3_below[u]) != 0;
+    const double md = m[u];
+    const bool pass = ExceedsFlat(md, z[u], pinhole, root, factor, limit);
+    magnitude[u] = valid ? m[u] : 0.0f;
+    flag[u] = (valid & !all) | ((valid & all & pass) << 1);
+  }
+}
+
+// The first u in [from, to) with flag[u] != 0, else to; eight at a time
+// over runs of 0.
+inline int NextSet(const uint8_t* flag, int from, int to) {
+  int u = from;
+  for (; u < to && (u & 7) != 0; ++u) {
+    if (flag[u]) return u;
+  }
+  for (; u + 8 <= to; u += 8) {
+    uint64_t word;
+    std::memcpy(&word, flag + u, sizeof word);
+    if (word != 0) break;
+  }
+  for (; u < to; ++u) {
+    if (flag[u]) return u;
+  }
+  return to;
 }
 
 // A pixel whose gradient passes the footprint and noise floor, with its
@@ -173,16 +386,20 @@ JumpEdgeMap DetectJumpEdges(const PointGrid& grid,
   // pages are dear).
   std::vector<Candidate> candidates;
   const int s = w + 2;  // framed row
-  using Row = Eigen::Map<Eigen::ArrayXd>;
-  using ConstRow = Eigen::Map<const Eigen::ArrayXd>;
   // Rows v - 1, v, v + 1 (ring slot (r + 3) % 3): framed depths and
   // validity, horizontal smoothing, and validity of the three pixels.
   std::vector<double> depth_rows(3 * static_cast<size_t>(s), 0.0);
   std::vector<uint8_t> ok_rows(3 * static_cast<size_t>(s), 0);
   std::vector<double> smooth_rows(3 * static_cast<size_t>(w));
   std::vector<uint8_t> ok3_rows(3 * static_cast<size_t>(w));
-  std::vector<double> column_sums(s), gu_row(w), gv_row(w);
+  std::vector<double> gu_row(w), gv_row(w);
   std::vector<float> magnitude_row(w);
+  std::vector<uint8_t> flag_row(w);
+  // ScreenRow's floor: the footprint test, or a fixed threshold as an
+  // orthographic one.
+  const bool screen_pinhole = !fixed && above_floor.pinhole();
+  const double screen_limit =
+      fixed ? options.threshold_override : above_floor.ortho_limit();
   auto slot = [](int r) { return static_cast<size_t>((r + 3) % 3); };
   auto load_row = [&](int r) {  // r in [-1, h]; outside the image: no data
     double* z = &depth_rows[slot(r) * s + 1];
@@ -194,11 +411,10 @@ JumpEdgeMap DetectJumpEdges(const PointGrid& grid,
       // (z where not ok is read only by fix-ups)
       LoadRow(&grid.point_cam[grid.Index(0, r)], &grid.valid[grid.Index(0, r)],
               w, z, ok);
-      noise.AddRow(r, z, ok, w);
     }
-    Row(&smooth_rows[slot(r) * w], w) =
-        (ConstRow(z - 1, w) + 2 * ConstRow(z, w)) + ConstRow(z + 1, w);
+    SmoothRow(z, w, &smooth_rows[slot(r) * w]);
     AllThree(ok - 1, w, &ok3_rows[slot(r) * w]);
+    if (r >= 0 && r < h) noise.AddRow(r, z, &ok3_rows[slot(r) * w], w);
   };
   load_row(-1);
   load_row(0);
@@ -208,46 +424,43 @@ JumpEdgeMap DetectJumpEdges(const PointGrid& grid,
     const double* z_above = &depth_rows[slot(v - 1) * s + 1];
     const double* z_below = &depth_rows[slot(v + 1) * s + 1];
     const uint8_t* ok = &ok_rows[slot(v) * s + 1];
-    Row(column_sums.data(), s) =
-        (ConstRow(z_above - 1, s) + 2 * ConstRow(z - 1, s)) +
-        ConstRow(z_below - 1, s);
-    Row gu(gu_row.data(), w), gv(gv_row.data(), w);
-    gu = (ConstRow(column_sums.data() + 2, w) -
-          ConstRow(column_sums.data(), w)) /
-         8;
-    gv = (ConstRow(&smooth_rows[slot(v + 1) * w], w) -
-          ConstRow(&smooth_rows[slot(v - 1) * w], w)) /
-         8;
-    Magnitudes(gu_row.data(), gv_row.data(), w, magnitude_row.data());
+    GradientRow(z_above, z, z_below, &smooth_rows[slot(v - 1) * w],
+                &smooth_rows[slot(v + 1) * w], w, gu_row.data(), gv_row.data(),
+                magnitude_row.data());
     const uint8_t* ok3_above = &ok3_rows[slot(v - 1) * w];
     const uint8_t* ok3_mid = &ok3_rows[slot(v) * w];
     const uint8_t* ok3_below = &ok3_rows[slot(v + 1) * w];
     float* magnitude = &map.magnitude[grid.Index(0, v)];
-    for (int u = 0; u < w; ++u) {
-      if (!ok[u]) continue;
-      double g_u = gu_row[u], g_v = gv_row[u];
-      float m = magnitude_row[u];
-      if (!(ok3_above[u] & ok3_mid[u] & ok3_below[u])) {
-        // Missing neighbours (border, no data) take the centre's depth, so
-        // the end of the data is not a jump.
-        const double zc = z[u];
-        auto at = [&](const double* row, const uint8_t* row_ok, int j) {
-          return row_ok[j] ? row[j] : zc;
-        };
-        const uint8_t* ok_above = &ok_rows[slot(v - 1) * s + 1];
-        const uint8_t* ok_below = &ok_rows[slot(v + 1) * s + 1];
-        const double z_ul = at(z_above, ok_above, u - 1),
-                     z_u = at(z_above, ok_above, u),
-                     z_ur = at(z_above, ok_above, u + 1);
-        const double z_l = at(z, ok, u - 1), z_r = at(z, ok, u + 1);
-        const double z_dl = at(z_below, ok_below, u - 1),
-                     z_d = at(z_below, ok_below, u),
-                     z_dr = at(z_below, ok_below, u + 1);
-        // Sobel / 8: the depth change per pixel.
-        g_u = ((z_ur + 2 * z_r + z_dr) - (z_ul + 2 * z_l + z_dl)) / 8;
-        g_v = ((z_dl + 2 * z_d + z_dr) - (z_ul + 2 * z_u + z_ur)) / 8;
-        m = static_cast<float>(std::sqrt(g_u * g_u + g_v * g_v));
+    uint8_t* flag = flag_row.data();
+    ScreenRow(magnitude_row.data(), z, ok, ok3_above, ok3_mid, ok3_below, w,
+              screen_pinhole, above_floor.root(), above_floor.factor(),
+              screen_limit, magnitude, flag);
+    for (int u = NextSet(flag, 0, w); u < w; u = NextSet(flag, u + 1, w)) {
+      if (flag[u] == 2) {  // passes the floor, as ScreenRow found
+        candidates.push_back({u, v, gu_row[u], gv_row[u]});
+        continue;
       }
+      // Missing neighbours (border, no data) take the centre's depth, so
+      // the end of the data is not a jump.
+      const double zc = z[u];
+      auto at = [&](const double* row, const uint8_t* row_ok, int j) {
+        return row_ok[j] ? row[j] : zc;
+      };
+      const uint8_t* ok_above = &ok_rows[slot(v - 1) * s + 1];
+      const uint8_t* ok_below = &ok_rows[slot(v + 1) * s + 1];
+      const double z_ul = at(z_above, ok_above, u - 1),
+                   z_u = at(z_above, ok_above, u),
+                   z_ur = at(z_above, ok_above, u + 1);
+      const double z_l = at(z, ok, u - 1), z_r = at(z, ok, u + 1);
+      const double z_dl = at(z_below, ok_below, u - 1),
+                   z_d = at(z_below, ok_below, u),
+                   z_dr = at(z_below, ok_below, u + 1);
+      // Sobel / 8: the depth change per pixel.
+      const double g_u =
+          ((z_ur + 2 * z_r + z_dr) - (z_ul + 2 * z_l + z_dl)) / 8;
+      const double g_v =
+          ((z_dl + 2 * z_d + z_dr) - (z_ul + 2 * z_u + z_ur)) / 8;
+      const float m = static_cast<float>(std::sqrt(g_u * g_u + g_v * g_v));
       magnitude[u] = m;
       const double md = m;
       if (fixed ? md > options.threshold_override

@@ -38,20 +38,17 @@ inline bool Normalisable(double length2) {
   return (length2 > 1e-290) & (length2 < 1e290);
 }
 
-// w[u] of the fit (0 where unusable) from the row's points: Z, or 1 / Z for
-// a pinhole camera (see MomentRing::Build). A loop that vectorises.
-RANGEBREP_SIMD_CLONES void FitValues(const Eigen::Vector3d* __restrict points,
-                                     const uint8_t* __restrict usable, int n,
+// w[u] of the fit from the row's depths: Z, or 1 / Z for a pinhole camera
+// (see MomentRing::Build). Where the pixel is not usable w[u] is anything
+// (inf for a depth of 0): Build never reads it. No selects, so the loop
+// vectorises to a few instructions.
+RANGEBREP_SIMD_CLONES void FitValues(const double* __restrict depth, int n,
                                      bool pinhole, double scale,
                                      double* __restrict w) {
-  const double* p = points[0].data();
   if (pinhole) {
-    for (int u = 0; u < n; ++u) {
-      const double z = usable[u] ? p[3 * u + 2] : 1.0;
-      w[u] = usable[u] ? (1.0 / z) * scale : 0.0;
-    }
+    for (int u = 0; u < n; ++u) w[u] = (1.0 / depth[u]) * scale;
   } else {
-    for (int u = 0; u < n; ++u) w[u] = usable[u] ? p[3 * u + 2] * scale : 0.0;
+    for (int u = 0; u < n; ++u) w[u] = depth[u] * scale;
   }
 }
 
@@ -112,14 +109,14 @@ class MomentRing {
         w_(grid.width) {}
 
   // Adds table row t (the sums over image rows < t), from image row t - 1
-  // and table row t - 1; rows before t - 2 reach - 1 are overwritten.
-  void Build(int t, const uint8_t* usable) {
+  // (its usable pixels and depths) and table row t - 1; rows before
+  // t - 2 reach - 1 are overwritten.
+  void Build(int t, const uint8_t* usable, const double* depth) {
     const int width = grid_.width;
     const int v = t - 1;
     // A plane is linear in the image in Z (orthographic) or 1/Z (pinhole:
     // n.X + d = 0 with X = Z ((u - cx) / fx, ...) ).
-    FitValues(&grid_.point_cam[grid_.Index(0, v)], usable, width,
-              grid_.camera.IsPinhole(), w_scale_, w_.data());
+    FitValues(depth, width, grid_.camera.IsPinhole(), w_scale_, w_.data());
     double* out[kChannels];
     const double* above[kChannels];
     for (int c = 0; c < kChannels; ++c) {
@@ -176,6 +173,26 @@ class MomentRing {
   std::vector<double> w_;
 };
 
+// d[u] = min(d[u], max(k, along[u])): a row k away's distances taken in.
+RANGEBREP_SIMD_CLONES void NearerRow(const uint8_t* __restrict along, uint8_t k,
+                                     int n, uint8_t* __restrict d) {
+  for (int u = 0; u < n; ++u) d[u] = std::min(d[u], std::max(k, along[u]));
+}
+
+// run[u]: usable with no jump within reach (distance > reach); rest[u]:
+// usable with one 1 to reach away (distance >= 2).
+RANGEBREP_SIMD_CLONES void SplitRuns(const uint8_t* __restrict usable,
+                                     const uint8_t* __restrict distance,
+                                     uint8_t reach, int n,
+                                     uint8_t* __restrict run,
+                                     uint8_t* __restrict rest) {
+  for (int u = 0; u < n; ++u) {
+    const uint8_t clear = distance[u] > reach;
+    run[u] = usable[u] & clear;
+    rest[u] = usable[u] & !clear & (distance[u] >= 2);
+  }
+}
+
 // Chebyshev distance from each pixel to the nearest jump pixel, capped at
 // cap, row by row: a window of radius d - 1 around the pixel holds no jump
 // pixel, and so no pixel from the far side of a jump either. The distance
@@ -204,7 +221,7 @@ class JumpDistance {
       if (!any_[r % rows_]) continue;  // no jump: all cap
       const uint8_t k = static_cast<uint8_t>(std::abs(r - v));
       const uint8_t* along = &along_[static_cast<size_t>(r % rows_) * w];
-      for (int u = 0; u < w; ++u) d[u] = std::min(d[u], std::max(k, along[u]));
+      NearerRow(along, k, w, d);
     }
     return d;
   }
@@ -283,6 +300,24 @@ inline int NextSet(const uint8_t* flag, int from, int to) {
   return to;
 }
 
+// The first u in [from, to) with flag[u] == 0 for flags that are 0 or 1,
+// else to; eight at a time over runs of 1.
+inline int NextClear(const uint8_t* flag, int from, int to) {
+  int u = from;
+  for (; u < to && (u & 7) != 0; ++u) {
+    if (!flag[u]) return u;
+  }
+  for (; u + 8 <= to; u += 8) {
+    uint64_t word;
+    std::memcpy(&word, flag + u, sizeof word);
+    if (word != 0x0101010101010101ull) break;
+  }
+  for (; u < to; ++u) {
+    if (!flag[u]) return u;
+  }
+  return to;
+}
+
 // A row of normals (x, y, z rows n apart; 0 where has is not set, in
 // place) and has_normal into the map, in loops that vectorise.
 RANGEBREP_SIMD_CLONES void StoreRow(float* __restrict xyz,
@@ -314,6 +349,13 @@ RANGEBREP_SIMD_CLONES void Classify(const double* __restrict state, int n,
     has[j] = state[j] == 1.0;
     other[j] = state[j] == 3.0;
   }
+}
+
+// undecided[j] = whether state[j] is 0 (left to FitRunWindows), in a loop
+// that vectorises.
+RANGEBREP_SIMD_CLONES void Undecided(const double* __restrict state, int n,
+                                     uint8_t* __restrict undecided) {
+  for (int j = 0; j < n; ++j) undecided[j] = state[j] == 0.0;
 }
 
 // What the windows of one image row share.
@@ -389,17 +431,13 @@ class WindowFit {
     const int lo = r_max, hi = w - r_max;
     const bool rows_inside = v >= r_max && v + r_max < h && lo < hi;
     const uint8_t reach = static_cast<uint8_t>(r_max);
-    for (int u = 0; u < w; ++u) {
-      const uint8_t clear = distance[u] > reach;
-      run[u] = usable[u] & clear;
-      rest[u] = usable[u] & !clear & (distance[u] >= 2);
-    }
+    SplitRuns(usable, distance, reach, w, run, rest);
     std::fill(has_.begin(), has_.end(), 0);
     listed_ = 0;
     if (rows_inside) {
       for (int u = NextSet(run, lo, hi); u < hi; u = NextSet(run, u, hi)) {
         const int first = u;
-        while (u < hi && run[u]) ++u;
+        u = NextClear(run, u, hi);
         if (camera_.IsPinhole()) {
           RunOfWindows<true>(in, first, u, stride);
         } else {
@@ -465,14 +503,14 @@ class WindowFit {
     float *x = normal_.data() + lo, *y = x + w, *z = y + w;
     FitFullWindows<kPinhole>(corners, f, in.x + lo, in.y + lo, in.z + lo, n,
                              state, x, y, z);
-    // The others: a run at a time, from the same corners.
-    for (int j = 0; j < n;) {
-      if (state[j] != 0.0) {
-        ++j;
-        continue;
-      }
+    // The others: a run at a time, from the same corners. (A run's fits
+    // change only its own states, so the runs can be found first.)
+    uint8_t* undecided = other_.data();
+    Undecided(state, n, undecided);
+    for (int j = NextSet(undecided, 0, n); j < n;
+         j = NextSet(undecided, j, n)) {
       const int first = j;
-      while (j < n && state[j] == 0.0) ++j;
+      j = NextClear(undecided, j, n);
       Corners part = corners;
       for (int k = 0; k < MomentRing::kChannels; ++k) {
         part.top[k] += first;
@@ -968,21 +1006,27 @@ std::vector<NormalMap> EstimateNormals(const PointGrid& grid,
   auto usable_row = [&](int v) {
     return &usable[static_cast<size_t>(v % usable_rows) * w];
   };
-  std::vector<double> points(3 * static_cast<size_t>(w));
+  // The points of the same ring of rows as x, y and z rows (the table
+  // reads the depths, the fits all three).
+  std::vector<double> points(static_cast<size_t>(usable_rows) * 3 * w);
+  auto points_row = [&](int v) {
+    return &points[static_cast<size_t>(v % usable_rows) * 3 * w];
+  };
   int built = 0;  // table rows built (row 0 is all zero)
   for (int v = 0; v < h; ++v) {
     for (; built < std::min(h, v + r_max + 1); ++built) {
       const size_t first = static_cast<size_t>(built) * w;
       uint8_t* row = usable_row(built);
       UsableRow(&grid.valid[first], &jumps.is_jump[first], w, row);
-      ring.Build(built + 1, row);
+      double* p = points_row(built);
+      SplitPoints(&grid.point_cam[first], w, p);
+      ring.Build(built + 1, row, p + 2 * w);
     }
     RowInput in;
     in.v = v;
     in.usable = usable_row(v);
     in.jump_distance = distance.Row(v);
-    double* px = points.data();
-    SplitPoints(&grid.point_cam[grid.Index(0, v)], w, px);
+    const double* px = points_row(v);
     in.x = px;
     in.y = px + w;
     in.z = px + 2 * w;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <stdexcept>
 #include <vector>
 
@@ -48,32 +47,53 @@ inline float Dot(const float* a, const float* b) {
   return a[0] * b[0] + (a[1] * b[1] + a[2] * b[2]);
 }
 
-// min_dot[u] = min(min_dot[u], a[u] . b[u]) (std::min's order) for rows
-// of normal components x, y, z stride apart.
+// min_dot[u] = min(min_dot[u], d) (std::min's order; First: min_dot
+// starts at 1) for rows of normal components x, y, z stride apart: d = a[u]
+// . b[u] where both sides have a normal (present_a, present_b: 1 or 0),
+// else the one that has against the centre c[u], and no d where neither
+// has. The scalar per-pixel rule in selects, so it vectorises for every
+// pixel, those whose neighbours all have normals (d = a . b) and the rest.
+template <bool First>
 RANGEBREP_SIMD_CLONES void MinDotAcross(const float* __restrict a,
-                                        const float* __restrict b, int stride,
-                                        int n, float* __restrict min_dot) {
+                                        const float* __restrict b,
+                                        const float* __restrict c,
+                                        const float* __restrict present_a,
+                                        const float* __restrict present_b,
+                                        int stride, int n,
+                                        float* __restrict min_dot) {
   const float *ax = a, *ay = a + stride, *az = a + 2 * stride;
   const float *bx = b, *by = b + stride, *bz = b + 2 * stride;
+  const float *cx = c, *cy = c + stride, *cz = c + 2 * stride;
   for (int u = 0; u < n; ++u) {
-    const float d = ax[u] * bx[u] + (ay[u] * by[u] + az[u] * bz[u]);
-    min_dot[u] = d < min_dot[u] ? d : min_dot[u];
+    const bool has_a = present_a[u] != 0.0f, has_b = present_b[u] != 0.0f;
+    const bool both = has_a & has_b, either = has_a | has_b;
+    // (a, b), (a, c) or (b, c), in Dot's order. Every load unconditional,
+    // so the selects need no masked loads.
+    const float a0 = ax[u], a1 = ay[u], a2 = az[u];
+    const float b0 = bx[u], b1 = by[u], b2 = bz[u];
+    const float c0 = cx[u], c1 = cy[u], c2 = cz[u];
+    const float fx = has_a ? a0 : b0, fy = has_a ? a1 : b1,
+                fz = has_a ? a2 : b2;
+    const float sx = both ? b0 : c0, sy = both ? b1 : c1, sz = both ? b2 : c2;
+    const float d = fx * sx + (fy * sy + fz * sz);
+    const float current = First ? 1.0f : min_dot[u];
+    min_dot[u] = (either & (d < current)) ? d : current;
   }
 }
 
 // Row vv of normals (x, y, z, stride apart, 0 where there is none) and of
-// has_normal into the padded ring rows at x and present: r empty columns
-// either side. Selects rather than branches, so it vectorises.
+// has_normal (1 or 0) into the padded ring rows at x and present: r empty
+// columns either side. Selects rather than branches, so it vectorises.
 RANGEBREP_SIMD_CLONES void SplitRow(const float* __restrict normal,
                                     const uint8_t* __restrict has, int w, int r,
                                     int stride, float* __restrict x,
-                                    uint8_t* __restrict present) {
+                                    float* __restrict present) {
   float* y = x + stride;
   float* z = y + stride;
   for (int k = 0; k < r; ++k) {
     x[k] = y[k] = z[k] = 0.0f;
     x[r + w + k] = y[r + w + k] = z[r + w + k] = 0.0f;
-    present[k] = present[r + w + k] = 0;
+    present[k] = present[r + w + k] = 0.0f;
   }
   x += r, y += r, z += r, present += r;
   // Two loops: GCC vectorises each, not the two in one.
@@ -87,46 +107,24 @@ RANGEBREP_SIMD_CLONES void SplitRow(const float* __restrict normal,
     x[u] = h ? x[u] : 0.0f;
     y[u] = h ? y[u] : 0.0f;
     z[u] = h ? z[u] : 0.0f;
-    present[u] = h;
+    present[u] = h ? 1.0f : 0.0f;
   }
 }
 
-// The pixels whose eight neighbours all have normals (all_present, most)
-// from the row's smallest dot product across; alone[u] (in place of
-// all_present) marks the pixels with a normal left to do one by one.
+// A row's clamped smallest dot product across (1 where there is no normal,
+// so acos gives 0) and raw roof flags.
 RANGEBREP_SIMD_CLONES void DecideRow(const float* __restrict across,
                                      const uint8_t* __restrict has,
                                      float cos_threshold, int n,
-                                     uint8_t* __restrict all_present,
                                      float* __restrict dot_row,
                                      uint8_t* __restrict raw) {
   for (int u = 0; u < n; ++u) {
-    const bool h = has[u] != 0, all = all_present[u] != 0;
+    const bool h = has[u] != 0;
     const float d = across[u];
     const float clamped = d < -1.0f ? -1.0f : (d > 1.0f ? 1.0f : d);
-    // acos 1 = 0 where there is no normal.
-    dot_row[u] = (h & all) ? clamped : 1.0f;
-    raw[u] = (h & all) & (d < cos_threshold);
-    all_present[u] = h & !all;
+    dot_row[u] = h ? clamped : 1.0f;
+    raw[u] = h & (d < cos_threshold);
   }
-}
-
-// The first u in [from, to) with flag[u] != 0, else to; eight at a time
-// over runs of 0.
-inline int NextSet(const uint8_t* flag, int from, int to) {
-  int u = from;
-  for (; u < to && (u & 7) != 0; ++u) {
-    if (flag[u]) return u;
-  }
-  for (; u + 8 <= to; u += 8) {
-    uint64_t word;
-    std::memcpy(&word, flag + u, sizeof word);
-    if (word != 0) break;
-  }
-  for (; u < to; ++u) {
-    if (flag[u]) return u;
-  }
-  return to;
 }
 
 }  // namespace
@@ -174,70 +172,42 @@ RoofEdgeMap DetectRoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
   // a row at a time in loops that vectorise.
   const int padded = w + 2 * r, ring_rows = 2 * r + 1;
   std::vector<float> components(static_cast<size_t>(ring_rows) * 3 * padded);
-  std::vector<uint8_t> presence(static_cast<size_t>(ring_rows) * padded);
+  std::vector<float> presence(static_cast<size_t>(ring_rows) * padded);
   auto slot = [&](int vv) {
     return static_cast<size_t>((vv + ring_rows) % ring_rows);
   };
   auto load_row = [&](int vv) {
     float* x = &components[slot(vv) * 3 * padded];
-    uint8_t* present = &presence[slot(vv) * padded];
+    float* present = &presence[slot(vv) * padded];
     if (vv < 0 || vv >= h) {
       std::fill(x, x + 3 * padded, 0.0f);
-      std::fill(present, present + padded, 0);
+      std::fill(present, present + padded, 0.0f);
       return;
     }
     const size_t first = static_cast<size_t>(vv) * w;
     SplitRow(normal + 3 * first, has + first, w, r, padded, x, present);
   };
   for (int vv = -r; vv < r; ++vv) load_row(vv);
-  int steps[4];  // the offsets as index steps
-  for (int k = 0; k < 4; ++k) steps[k] = offsets[k][1] * w + offsets[k][0];
   std::vector<float> row_dot(w), across(w);
-  std::vector<uint8_t> all_present(w);
   for (int v = 0; v < h; ++v) {
     load_row(v + r);
-    // Across every pixel, as if both neighbours had normals.
-    std::fill(across.begin(), across.end(), 1.0f);
-    std::fill(all_present.begin(), all_present.end(), 1);
-    for (const auto& o : offsets) {
-      const size_t a = slot(v - o[1]) * 3 * padded + r - o[0];
-      const size_t b = slot(v + o[1]) * 3 * padded + r + o[0];
-      MinDotAcross(&components[a], &components[b], padded, w, across.data());
-      const uint8_t* pa = &presence[slot(v - o[1]) * padded + r - o[0]];
-      const uint8_t* pb = &presence[slot(v + o[1]) * padded + r + o[0]];
-      uint8_t* all = all_present.data();
-      for (int u = 0; u < w; ++u) all[u] &= pa[u] & pb[u];
+    // Across the pixel when both sides have normals, else against it (the
+    // ring's empty rows and columns have none).
+    const float* centre = &components[slot(v) * 3 * padded + r];
+    for (int k = 0; k < 4; ++k) {
+      const int du = offsets[k][0], dv = offsets[k][1];
+      const size_t a = slot(v - dv) * 3 * padded + r - du;
+      const size_t b = slot(v + dv) * 3 * padded + r + du;
+      const float* pa = &presence[slot(v - dv) * padded + r - du];
+      const float* pb = &presence[slot(v + dv) * padded + r + du];
+      (k == 0 ? MinDotAcross<true>
+              : MinDotAcross<false>)(&components[a], &components[b], centre, pa,
+                                     pb, padded, w, across.data());
     }
     float* dot_row = row_dot.data();
     uint8_t* raw = &map.is_roof_raw[static_cast<size_t>(v) * w];
     const uint8_t* has_row = has + static_cast<size_t>(v) * w;
-    uint8_t* alone = all_present.data();  // now: has a normal, not all do
-    DecideRow(across.data(), has_row, cos_threshold, w, alone, dot_row, raw);
-    for (int u = NextSet(alone, 0, w); u < w; u = NextSet(alone, u + 1, w)) {
-      // Across the pixel when both sides have normals, else against it.
-      const int i = v * w + u;
-      const float* c = normal + 3 * i;
-      float min_dot = 1.0f;
-      const bool inside = v >= r && v + r < h && u >= r && u + r < w;
-      for (int k = 0; k < 4; ++k) {
-        const int du = offsets[k][0], dv = offsets[k][1];
-        const bool a_inside =
-            inside || (u - du >= 0 && u - du < w && v - dv >= 0 && v - dv < h);
-        const bool b_inside =
-            inside || (u + du >= 0 && u + du < w && v + dv >= 0 && v + dv < h);
-        const int ja = i - steps[k], jb = i + steps[k];
-        const bool has_a = a_inside && has[ja], has_b = b_inside && has[jb];
-        if (has_a && has_b) {
-          min_dot = std::min(min_dot, Dot(normal + 3 * ja, normal + 3 * jb));
-        } else if (has_a) {
-          min_dot = std::min(min_dot, Dot(normal + 3 * ja, c));
-        } else if (has_b) {
-          min_dot = std::min(min_dot, Dot(normal + 3 * jb, c));
-        }
-      }
-      dot_row[u] = std::clamp(min_dot, -1.0f, 1.0f);
-      raw[u] = min_dot < cos_threshold;
-    }
+    DecideRow(across.data(), has_row, cos_threshold, w, dot_row, raw);
     float* magnitude = &map.magnitude_deg[static_cast<size_t>(v) * w];
     AcosDegreesRow(dot_row, w, magnitude);
   }
