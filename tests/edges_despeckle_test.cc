@@ -12,15 +12,7 @@ namespace {
 using ::rangebrep::testing::Grid;
 
 // Orthographic, one depth unit per pixel footprint: the limit is 16 units.
-Camera Ortho(int w, int h) {
-  Camera c;
-  c.width = w;
-  c.height = h;
-  c.cx = (w - 1) / 2.0;
-  c.cy = (h - 1) / 2.0;
-  c.pixel_size = 1.0;
-  return c;
-}
+Camera Ortho(int w, int h) { return ::rangebrep::testing::OrthoCamera(w, h); }
 
 int Count(const std::vector<uint8_t>& mask) {
   int n = 0;

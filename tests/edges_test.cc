@@ -12,29 +12,13 @@
 namespace rangebrep {
 namespace {
 
-Camera Ortho(int w, int h, double pixel_size = 1.0, double depth_scale = 1.0) {
-  Camera c;
-  c.width = w;
-  c.height = h;
-  c.cx = (w - 1) / 2.0;
-  c.cy = (h - 1) / 2.0;
-  c.pixel_size = pixel_size;
-  c.depth_scale = depth_scale;
-  return c;
-}
-
-Camera Pinhole(int w, int h) {
-  Camera c;
-  c.model = CameraModel::kPinhole;
-  c.width = w;
-  c.height = h;
-  c.cx = (w - 1) / 2.0;
-  c.cy = (h - 1) / 2.0;
-  c.fx = c.fy = 100.0;
-  return c;
-}
-
 using ::rangebrep::testing::Grid;
+Camera Ortho(int w, int h, double pixel_size = 1.0, double depth_scale = 1.0) {
+  return ::rangebrep::testing::OrthoCamera(w, h, pixel_size, depth_scale);
+}
+Camera Pinhole(int w, int h) {
+  return ::rangebrep::testing::PinholeCamera(w, h);
+}
 
 int CountJumps(const JumpEdgeMap& map) {
   return static_cast<int>(

@@ -9,6 +9,31 @@
 
 namespace rangebrep::testing {
 
+// An orthographic camera with the principal point at the image centre.
+inline Camera OrthoCamera(int w, int h, double pixel_size = 1.0,
+                          double depth_scale = 1.0) {
+  Camera c;
+  c.width = w;
+  c.height = h;
+  c.cx = (w - 1) / 2.0;
+  c.cy = (h - 1) / 2.0;
+  c.pixel_size = pixel_size;
+  c.depth_scale = depth_scale;
+  return c;
+}
+
+// A pinhole camera with focal length f pixels, centred likewise.
+inline Camera PinholeCamera(int w, int h, double f = 100.0) {
+  Camera c;
+  c.model = CameraModel::kPinhole;
+  c.width = w;
+  c.height = h;
+  c.cx = (w - 1) / 2.0;
+  c.cy = (h - 1) / 2.0;
+  c.fx = c.fy = f;
+  return c;
+}
+
 // A grid whose depth at pixel (u, v) is depth(u, v); NaN = no data.
 inline PointGrid Grid(const Camera& camera,
                       const std::function<double(int, int)>& depth) {

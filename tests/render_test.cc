@@ -5,18 +5,12 @@
 
 #include <cmath>
 
+#include "grid_fixture.h"
+
 namespace rangebrep {
 namespace {
 
-Camera Ortho(int w, int h) {
-  Camera c;
-  c.width = w;
-  c.height = h;
-  c.cx = (w - 1) / 2.0;
-  c.cy = (h - 1) / 2.0;
-  c.pixel_size = 1.0;
-  return c;
-}
+Camera Ortho(int w, int h) { return ::rangebrep::testing::OrthoCamera(w, h); }
 
 // An axis-aligned rectangle at depth z facing the camera (normal -z),
 // CCW seen from the camera (y down: clockwise in x-y as drawn).

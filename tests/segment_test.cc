@@ -16,14 +16,7 @@ namespace {
 using segment_internal::PointMoments;
 
 Camera Ortho(int w, int h) {
-  Camera c;
-  c.width = w;
-  c.height = h;
-  c.cx = (w - 1) / 2.0;
-  c.cy = (h - 1) / 2.0;
-  c.pixel_size = 1.0;
-  c.depth_scale = 0.01;
-  return c;
+  return ::rangebrep::testing::OrthoCamera(w, h, 1.0, 0.01);
 }
 
 using ::rangebrep::testing::Grid;

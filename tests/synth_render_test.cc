@@ -7,6 +7,7 @@
 #include <cmath>
 #include <set>
 
+#include "grid_fixture.h"
 #include "rangebrep/render.h"
 #include "rangebrep/synth.h"
 
@@ -14,25 +15,11 @@ namespace rangebrep {
 namespace {
 
 Camera Orthographic(int w, int h, double pixel_size, double depth_scale) {
-  Camera c;
-  c.model = CameraModel::kOrthographic;
-  c.width = w;
-  c.height = h;
-  c.cx = (w - 1) / 2.0;
-  c.cy = (h - 1) / 2.0;
-  c.pixel_size = pixel_size;
-  c.depth_scale = depth_scale;
-  return c;
+  return ::rangebrep::testing::OrthoCamera(w, h, pixel_size, depth_scale);
 }
 
 Camera Pinhole(int w, int h, double f) {
-  Camera c;
-  c.model = CameraModel::kPinhole;
-  c.width = w;
-  c.height = h;
-  c.cx = (w - 1) / 2.0;
-  c.cy = (h - 1) / 2.0;
-  c.fx = c.fy = f;
+  Camera c = ::rangebrep::testing::PinholeCamera(w, h, f);
   c.depth_scale = 0.1;
   return c;
 }

@@ -1,5 +1,5 @@
-// Arithmetic the edge stage's hot loops share: plain operations only, so
-// rows of it vectorise and give the same bits on every machine.
+// Arithmetic and scans the edge stage's hot loops share: plain operations
+// only, so rows of it vectorise and give the same bits on every machine.
 #ifndef RANGEBREP_EDGES_FAST_MATH_H_
 #define RANGEBREP_EDGES_FAST_MATH_H_
 
@@ -23,6 +23,24 @@ inline double InverseSqrt(double x) {
   y *= 1.5 - half * y * y;
   y *= 1.5 - half * y * y;
   return y;
+}
+
+// The first u in [from, to) with flag[u] != 0, else to; eight at a time
+// over runs of 0.
+inline int NextSet(const uint8_t* flag, int from, int to) {
+  int u = from;
+  for (; u < to && (u & 7) != 0; ++u) {
+    if (flag[u]) return u;
+  }
+  for (; u + 8 <= to; u += 8) {
+    uint64_t word;
+    std::memcpy(&word, flag + u, sizeof word);
+    if (word != 0) break;
+  }
+  for (; u < to; ++u) {
+    if (flag[u]) return u;
+  }
+  return to;
 }
 
 }  // namespace rangebrep::edges_internal

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "edges/fast_math.h"
 #include "edges/simd_clones.h"
 #include "rangebrep/edges.h"
 
@@ -20,6 +21,8 @@
 
 namespace rangebrep {
 namespace {
+
+using edges_internal::NextSet;
 
 // Whether d > factor * camera.Footprint(z), bit for bit, without the
 // division unless it is close: the product form is within a few ulps of
@@ -314,24 +317,6 @@ RANGEBREP_SIMD_CLONES void ScreenRow(
     magnitude[u] = valid ? m[u] : 0.0f;
     flag[u] = (valid & !all) | ((valid & all & pass) << 1);
   }
-}
-
-// The first u in [from, to) with flag[u] != 0, else to; eight at a time
-// over runs of 0.
-inline int NextSet(const uint8_t* flag, int from, int to) {
-  int u = from;
-  for (; u < to && (u & 7) != 0; ++u) {
-    if (flag[u]) return u;
-  }
-  for (; u + 8 <= to; u += 8) {
-    uint64_t word;
-    std::memcpy(&word, flag + u, sizeof word);
-    if (word != 0) break;
-  }
-  for (; u < to; ++u) {
-    if (flag[u]) return u;
-  }
-  return to;
 }
 
 // A pixel whose gradient passes the footprint and noise floor, with its

@@ -23,6 +23,7 @@ namespace rangebrep {
 namespace {
 
 using edges_internal::InverseSqrt;
+using edges_internal::NextSet;
 
 // Turns n to face the sensor from point_cam.
 Eigen::Vector3d TowardsSensor(const Eigen::Vector3d& n,
@@ -282,22 +283,23 @@ double DepthScale(const PointGrid& grid, const JumpEdgeMap& jumps) {
   return grid.camera.IsPinhole() ? z_mean : 1.0 / z_mean;
 }
 
-// The first u in [from, to) with flag[u] != 0, else to; eight at a time
-// over runs of 0.
-inline int NextSet(const uint8_t* flag, int from, int to) {
-  int u = from;
-  for (; u < to && (u & 7) != 0; ++u) {
-    if (flag[u]) return u;
-  }
-  for (; u + 8 <= to; u += 8) {
-    uint64_t word;
-    std::memcpy(&word, flag + u, sizeof word);
-    if (word != 0) break;
-  }
-  for (; u < to; ++u) {
-    if (flag[u]) return u;
-  }
-  return to;
+// The unit normal (nx, ny, nz) / sqrt(length2) turned towards the sensor
+// from the point (px, py, pz) (along -z for an orthographic camera), stored
+// as floats: the tail the vectorised fits share, inlined into each.
+template <bool kPinhole>
+[[gnu::always_inline]] inline void StoreFacing(double nx, double ny, double nz,
+                                               double length2, double px,
+                                               double py, double pz, float* ox,
+                                               float* oy, float* oz) {
+  const double inverse = InverseSqrt(length2);
+  nx *= inverse;
+  ny *= inverse;
+  nz *= inverse;
+  const double facing = kPinhole ? -(nx * px + ny * py + nz * pz) : -nz;
+  const double sign = facing < 0.0 ? -1.0 : 1.0;
+  *ox = static_cast<float>(sign * nx);
+  *oy = static_cast<float>(sign * ny);
+  *oz = static_cast<float>(sign * nz);
 }
 
 // The first u in [from, to) with flag[u] == 0 for flags that are 0 or 1,
@@ -626,16 +628,8 @@ class WindowFit {
       }
       const double length2 = nx * nx + ny * ny + nz * nz;
       state[j] = ((sum_n == f.count) & Normalisable(length2)) ? 1.0 : 0.0;
-      const double inverse = InverseSqrt(length2);
-      nx *= inverse;
-      ny *= inverse;
-      nz *= inverse;
-      const double facing =
-          kPinhole ? -(nx * px[j] + ny * py[j] + nz * pz[j]) : -nz;
-      const double sign = facing < 0.0 ? -1.0 : 1.0;
-      ox[j] = static_cast<float>(sign * nx);
-      oy[j] = static_cast<float>(sign * ny);
-      oz[j] = static_cast<float>(sign * nz);
+      StoreFacing<kPinhole>(nx, ny, nz, length2, px[j], py[j], pz[j], ox + j,
+                            oy + j, oz + j);
     }
   }
 
@@ -682,16 +676,8 @@ class WindowFit {
           ((det - threshold > 1e-14 * q * q) & Normalisable(length2)) ? 1.0
                                                                       : 3.0;
       state[j] = count < support[j] ? 2.0 : clear;
-      const double inverse = InverseSqrt(length2);
-      nx *= inverse;
-      ny *= inverse;
-      nz *= inverse;
-      const double facing =
-          kPinhole ? -(nx * px[j] + ny * py[j] + nz * pz[j]) : -nz;
-      const double sign = facing < 0.0 ? -1.0 : 1.0;
-      ox[j] = static_cast<float>(sign * nx);
-      oy[j] = static_cast<float>(sign * ny);
-      oz[j] = static_cast<float>(sign * nz);
+      StoreFacing<kPinhole>(nx, ny, nz, length2, px[j], py[j], pz[j], ox + j,
+                            oy + j, oz + j);
     }
   }
 
@@ -750,16 +736,8 @@ class WindowFit {
           ((det - threshold > slack) & Normalisable(length2)) ? 1.0 : 3.0;
       const double decided = threshold - det > slack ? 2.0 : clear;
       state[j] = m < f.min_support ? 2.0 : decided;
-      const double inverse = InverseSqrt(length2);
-      nx *= inverse;
-      ny *= inverse;
-      nz *= inverse;
-      const double facing =
-          kPinhole ? -(nx * px[j] + ny * py[j] + nz * pz[j]) : -nz;
-      const double sign = facing < 0.0 ? -1.0 : 1.0;
-      ox[j] = static_cast<float>(sign * nx);
-      oy[j] = static_cast<float>(sign * ny);
-      oz[j] = static_cast<float>(sign * nz);
+      StoreFacing<kPinhole>(nx, ny, nz, length2, px[j], py[j], pz[j], ox + j,
+                            oy + j, oz + j);
     }
   }
 
