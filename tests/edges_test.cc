@@ -60,6 +60,20 @@ TEST(JumpEdges, NoiseOfAQuantisedPlaneIsTheQuantisationNoise) {
   EXPECT_NEAR(DetectJumpEdges(g).noise_sigma, 2.0 / std::sqrt(12.0), 1e-9);
 }
 
+TEST(JumpEdges, AFloatDepthMapHasNoQuantisationFloor) {
+  // A plane with a tiny ripple (sigma ~0.01): from integer samples of step
+  // 1 the noise is at least 1 / sqrt(12); from floating-point ones (step 0)
+  // it is the ripple's.
+  PointGrid g = Grid(Ortho(64, 64), [](int u, int v) {
+    return 300.0 + 0.37 * u + 0.11 * v + 0.01 * (((u * 7 + v * 13) % 5) - 2);
+  });
+  EXPECT_NEAR(DetectJumpEdges(g).noise_sigma, 1.0 / std::sqrt(12.0), 1e-9);
+  g.depth_step = 0.0;
+  const double sigma = DetectJumpEdges(g).noise_sigma;
+  EXPECT_GT(sigma, 0.0);
+  EXPECT_LT(sigma, 0.05);
+}
+
 // The unit normal of Z = a X + b Y + c facing an orthographic camera.
 Eigen::Vector3d OrthoPlaneNormal(double a, double b) {
   return Eigen::Vector3d(a, b, -1.0).normalized();

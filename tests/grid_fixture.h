@@ -34,13 +34,15 @@ inline Camera PinholeCamera(int w, int h, double f = 100.0) {
   return c;
 }
 
-// A grid whose depth at pixel (u, v) is depth(u, v); NaN = no data.
+// A grid whose depth at pixel (u, v) is depth(u, v); NaN = no data. Its
+// depth step is the camera's depth_scale, as if read from integer samples.
 inline PointGrid Grid(const Camera& camera,
                       const std::function<double(int, int)>& depth) {
   PointGrid g;
   g.camera = camera;
   g.width = camera.width;
   g.height = camera.height;
+  g.depth_step = camera.depth_scale;
   g.point_cam.resize(g.width * g.height);
   g.valid.assign(g.width * g.height, 0);
   for (int v = 0; v < g.height; ++v) {

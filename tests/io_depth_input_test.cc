@@ -11,6 +11,7 @@
 
 #include "rangebrep/errors.h"
 #include "rangebrep/io.h"
+#include "rangebrep/point_grid.h"
 #include "test_util.h"
 
 namespace rangebrep {
@@ -137,6 +138,8 @@ TEST(IoDepthInputTest, FloatTiffNanAndZeroInvalidNegativeRefused) {
   EXPECT_EQ(input.image.raw[0], 812.5);
   EXPECT_EQ(input.image.raw[1], 0.0);  // NaN is not passed on
   EXPECT_EQ(input.image.raw[3], 0.25);
+  EXPECT_EQ(input.image.raw_step, 0.0);  // floats: no quantisation
+  EXPECT_EQ(MakePointGrid(input.image, input.camera).depth_step, 0.0);
 
   depth.at<float>(1, 0) = -3.0f;
   ASSERT_TRUE(cv::imwrite(dir / "f.depth.tif", depth));
@@ -153,6 +156,9 @@ TEST(IoDepthInputTest, PgmDepthWithCameraBeside) {
   const DepthInput input = ReadDepthInput(dir / "p.depth.pgm");
   EXPECT_EQ(input.image.valid, std::vector<uint8_t>({0, 1, 1}));
   EXPECT_EQ(input.image.raw[2], 9.0);
+  EXPECT_EQ(input.image.raw_step, 1.0);  // integers: a step of one
+  EXPECT_EQ(MakePointGrid(input.image, input.camera).depth_step,
+            input.camera.depth_scale);
 }
 
 TEST(IoDepthInputTest, SunRasterGetsAbwCameraOrTheGivenOne) {

@@ -20,6 +20,9 @@ struct PointGrid {
   std::vector<Eigen::Vector3d> point_cam;
   // 1 = measured, inside the region of interest, with positive depth.
   std::vector<uint8_t> valid;
+  // The depth's quantisation step (RangeImage::raw_step in depth units; 0:
+  // none): the noise a depth map has at least.
+  double depth_step = 0.0;
 
   int Index(int u, int v) const { return v * width + u; }
   int CountValid() const;

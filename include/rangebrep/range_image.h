@@ -14,6 +14,9 @@ struct RangeImage {
   std::vector<double> raw;
   // 1 where the sensor measured something (raw != 0 and finite).
   std::vector<uint8_t> valid;
+  // The raw values' quantisation step: 1 for integer samples, 0 for
+  // floating-point ones (no step to speak of).
+  double raw_step = 1.0;
   // Region of interest (the thesis's flag image): empty for "everything",
   // else width * height values, 1 = use the pixel.
   std::vector<uint8_t> mask;

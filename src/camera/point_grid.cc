@@ -23,6 +23,7 @@ PointGrid MakePointGrid(const RangeImage& image, const Camera& camera) {
   grid.camera = camera;
   grid.width = image.width;
   grid.height = image.height;
+  grid.depth_step = image.raw_step * camera.depth_scale;
   const size_t n = static_cast<size_t>(image.width) * image.height;
   grid.point_cam.assign(n, Eigen::Vector3d::Zero());
   grid.valid.assign(n, 0);

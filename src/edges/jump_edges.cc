@@ -152,11 +152,12 @@ inline size_t Compact(const float* value, const uint8_t* keep, int n,
 
 // Robust depth noise: the median absolute second difference along rows
 // (a plane's is ~0; sigma of r = z0 - 2 z1 + z2 is sqrt(6) sigma), never
-// below the quantisation step's own noise, depth_scale / sqrt(12).
+// below the quantisation step's own noise, depth_step / sqrt(12).
 class NoiseEstimate {
  public:
   explicit NoiseEstimate(const PointGrid& grid)
-      : camera_(grid.camera), across_jump_(grid.camera, 2 * kSlopeLimit) {
+      : depth_step_(grid.depth_step),
+        across_jump_(grid.camera, 2 * kSlopeLimit) {
     residuals_.reserve(grid.valid.size() / 4);
   }
 
@@ -179,7 +180,7 @@ class NoiseEstimate {
   }
 
   double Sigma() {
-    const double quantisation = camera_.depth_scale / std::sqrt(12.0);
+    const double quantisation = depth_step_ / std::sqrt(12.0);
     if (residuals_.empty()) return quantisation;
     auto mid = residuals_.begin() + residuals_.size() / 2;
     std::nth_element(residuals_.begin(), mid, residuals_.end());
@@ -189,7 +190,7 @@ class NoiseEstimate {
 
  private:
   static constexpr double kSlopeLimit = 4.0;
-  const Camera& camera_;
+  const double depth_step_;
   FootprintTest across_jump_;
   std::vector<float> residuals_;
   std::vector<uint8_t> keep_;  // a row's NoiseRow

@@ -31,6 +31,7 @@ void FillRange(const GreyImage& grey, const std::string& path,
                RangeImage* image) {
   image->width = grey.width;
   image->height = grey.height;
+  image->raw_step = grey.is_float ? 0.0 : 1.0;
   image->raw.assign(grey.values.size(), 0.0);
   image->valid.assign(grey.values.size(), 0);
   for (size_t i = 0; i < grey.values.size(); ++i) {
