@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -264,6 +265,24 @@ TEST_F(SquareScene, ScenePrefixMayNameOneOfItsFiles) {
   EXPECT_EQ(Evaluate(off, prefix_ + ".gt.json").hoover.correct, 1);
 }
 
+// A hand-made SegComp pair, 512x512: region 10 on rows and columns 200..299
+// measured at raw(r, c), no data elsewhere. Returns the .range path.
+std::string WriteSquareScan(const TempDir& dir,
+                            const std::function<int(int, int)>& raw) {
+  const int n = 512;
+  std::vector<uint8_t> range(n * n, 0), gt(n * n, 0);
+  for (int r = 200; r < 300; ++r) {
+    for (int c = 200; c < 300; ++c) {
+      range[r * n + c] = static_cast<uint8_t>(raw(r, c));
+      gt[r * n + c] = 10;
+    }
+  }
+  const std::string range_path = dir / "scan.range";
+  WriteSunRaster(range_path, n, n, range);
+  WriteSunRaster(dir / "scan.gt-seg", n, n, gt);
+  return range_path;
+}
+
 TEST(AbwSceneTest, ShadowsUnderAMeshFaceAreNotCounted) {
   // A hand-made SegComp pair, 512x512: region 10 on rows and columns
   // 200..299 measured at raw 100, no data elsewhere. The result is one face
@@ -272,16 +291,8 @@ TEST(AbwSceneTest, ShadowsUnderAMeshFaceAreNotCounted) {
   // correct detection; left out (FORMAT.md) the face is correct.
   TempDir dir;
   const int n = 512;
-  std::vector<uint8_t> range(n * n, 0), gt(n * n, 0);
-  for (int r = 200; r < 300; ++r) {
-    for (int c = 200; c < 300; ++c) {
-      range[r * n + c] = 100;
-      gt[r * n + c] = 10;
-    }
-  }
-  const std::string range_path = dir / "scan.range";
-  WriteSunRaster(range_path, n, n, range);
-  WriteSunRaster(dir / "scan.gt-seg", n, n, gt);
+  const std::string range_path =
+      WriteSquareScan(dir, [](int, int) { return 100; });
 
   const EvalScene scene = LoadEvalScene(range_path);
   EXPECT_EQ(scene.kind, SceneKind::kAbw);
@@ -321,26 +332,19 @@ TEST(AbwSceneTest, TruePlanesIgnoreWrongDepths) {
   // by degrees; the robust plane is the region's.
   TempDir dir;
   const int n = 512;
-  std::vector<uint8_t> range(n * n, 0), gt(n * n, 0);
+  const std::string range_path = WriteSquareScan(
+      dir, [](int r, int c) { return r < 210 && c < 220 ? 112 : 100; });
   std::vector<int> labels(n * n, 0);
   for (int r = 200; r < 300; ++r) {
-    for (int c = 200; c < 300; ++c) {
-      const bool wrong = r < 210 && c < 220;
-      range[r * n + c] = wrong ? 112 : 100;
-      gt[r * n + c] = 10;
-      labels[r * n + c] = 1;
-    }
+    for (int c = 200; c < 300; ++c) labels[r * n + c] = 1;
   }
-  const std::string range_path = dir / "scan.range";
-  WriteSunRaster(range_path, n, n, range);
-  WriteSunRaster(dir / "scan.gt-seg", n, n, gt);
   const EvalScene scene = LoadEvalScene(range_path);
   ASSERT_EQ(scene.true_normals.count(10), 1u);
   const Eigen::Vector3d axis(0, 0, -1);  // towards the sensor
   EXPECT_LT((scene.true_normals.at(10) - axis).norm(), 1e-9);
   std::vector<Eigen::Vector3d> points;
   for (int i = 0; i < n * n; ++i) {
-    if (gt[i] == 10) points.push_back(scene.points[i]);
+    if (labels[i] == 1) points.push_back(scene.points[i]);
   }
   EXPECT_GT(eval_internal::AngleDeg(
                 eval_internal::FitPlaneTls(points)->normal.cwiseAbs(),
