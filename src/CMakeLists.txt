@@ -22,6 +22,8 @@ add_subdirectory(eval)
 add_subdirectory(edges)
 add_subdirectory(segment)
 add_subdirectory(lines)
+add_subdirectory(brep)
+add_subdirectory(geom)
 add_subdirectory(pipeline)
 
 add_library(rangebrep INTERFACE)

@@ -21,6 +21,10 @@ foreach(source ${RANGEBREP_TEST_SOURCES})
     RANGEBREP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RANGEBREP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     RANGEBREP_CLI="$<TARGET_FILE:rangebrep_cli>")
+  if(name MATCHES "^exact_")
+    # Exact expectations are GMP rationals (tests/exact_fixture.h).
+    target_link_libraries(${name} PRIVATE gmpxx gmp)
+  endif()
   if(name MATCHES "^cli_")
     add_dependencies(${name} rangebrep_cli)
   endif()

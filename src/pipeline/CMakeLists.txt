@@ -1,2 +1,4 @@
 rangebrep_stage(pipeline SOURCES segmentation.cc segcomp.cc debug_images.cc
-  DEPENDS rangebrep_edges rangebrep_segment rangebrep_lines rangebrep_eval)
+  reconstruction.cc
+  DEPENDS rangebrep_edges rangebrep_segment rangebrep_lines rangebrep_eval
+  rangebrep_geom)

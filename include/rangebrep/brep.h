@@ -1,0 +1,80 @@
+// The boundary representation of the visible faces of a range image
+// (thesis 3.2.9): vertices, faces with loops, typed edges. Plain values, no
+// CGAL: the exact stage (src/geom/) builds it and hands out its exact
+// coordinates as rational strings.
+#ifndef RANGEBREP_BREP_H_
+#define RANGEBREP_BREP_H_
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "rangebrep/mesh.h"
+
+namespace rangebrep {
+
+struct BRepVertex {
+  // Camera frame, each coordinate the exact value rounded once to nearest.
+  Eigen::Vector3d point_cam = Eigen::Vector3d::Zero();
+  // The exact coordinates as rationals, "p/q" or "p" in lowest terms.
+  std::array<std::string, 3> exact_cam;
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();  // its image point, rounded
+};
+
+enum class EdgeKind {
+  kConvexRoof,   // two faces meet, the solid angle between them < 180 deg
+  kConcaveRoof,  // two faces meet, > 180 deg
+  kJump,         // the face ends where it is hidden or turns away
+  kBorder,       // the image frame
+};
+const char* EdgeKindName(EdgeKind kind);  // "convex", "concave", ...
+
+struct BRepEdge {
+  int v0 = 0;
+  int v1 = 0;
+  EdgeKind kind = EdgeKind::kJump;
+  // Seen from the sensor, face_left runs along its loop from v0 to v1 and
+  // face_right from v1 to v0; -1 where no face does (jump, border).
+  int face_left = -1;
+  int face_right = -1;
+};
+
+struct BRepLoop {
+  // CCW seen from the sensor for an outer loop (the face's outward normal
+  // points at the camera), CW for a hole; edges[k] joins vertices[k] and
+  // vertices[k + 1] (cyclically).
+  std::vector<int> vertices;
+  std::vector<int> edges;
+};
+
+struct BRepFace {
+  // n . X + d = 0 with n the unit outward normal (towards the sensor), camera
+  // frame; the exact plane the vertices lie on, rounded.
+  Eigen::Vector3d normal_cam = Eigen::Vector3d::UnitZ();
+  double d = 0.0;
+  int region_label = 0;  // the segmentation region it comes from
+  int pixel_count = 0;   // pixels of that region
+  BRepLoop outer;
+  std::vector<BRepLoop> holes;
+};
+
+struct BRep {
+  std::vector<BRepVertex> vertices;
+  std::vector<BRepFace> faces;
+  std::vector<BRepEdge> edges;
+};
+
+// One polygon per loop-free face; a face with holes is cut into simple
+// polygons along bridge edges between its loops, so every OFF reader gets it
+// right. Outward (towards the sensor) orientation.
+PolygonMesh BRepToMesh(const BRep& brep);
+
+// The JSON B-rep: vertices (xyz, exact, uv), faces (plane, region, pixels,
+// outer and hole loops as vertex and edge indices), edges (vertices, kind,
+// faces on each side).
+std::string BRepToJson(const BRep& brep, int indent = 1);
+
+}  // namespace rangebrep
+
+#endif  // RANGEBREP_BREP_H_

@@ -1,0 +1,77 @@
+// The geometric half of the method (thesis 3.2.7-3.2.9, DESIGN.md "exact
+// stage"): from region labels, planes, adjacency and jump lines to the
+// B-rep of every visible face, with exact geometry and topology. Each plane
+// enters the exact world (CGAL Epeck, inside src/geom/ only) once, as the
+// exact value of its double coefficients.
+#ifndef RANGEBREP_EXACT_STAGE_H_
+#define RANGEBREP_EXACT_STAGE_H_
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "rangebrep/brep.h"
+#include "rangebrep/camera.h"
+#include "rangebrep/segment.h"
+
+namespace rangebrep {
+
+// What the exact stage reads: everything in the image frame of `camera`.
+struct ExactStageInput {
+  Camera camera;
+  int width = 0;
+  int height = 0;
+  std::vector<int> labels;  // width * height, 0 = none, else a face's label
+  struct Face {
+    int label = 0;
+    // n . X + d = 0, camera frame, any scale (tests give exact small
+    // integers); the normal's side does not matter.
+    Eigen::Vector3d normal_cam = Eigen::Vector3d::UnitZ();
+    double d = 0.0;
+    int pixel_count = 0;
+    double rms_residual = 0.0;  // of the fit; 0 for exact planes
+  };
+  std::vector<Face> faces;
+  std::vector<RegionAdjacency> adjacency;
+  // Image lines where a face ends at a depth jump: a*u + b*v + c = 0 (any
+  // scale), and the face it bounds (0 = unknown). The viewing plane through
+  // such a line is, in the image, the line itself.
+  struct Line {
+    Eigen::Vector3d line_uv = Eigen::Vector3d::Zero();
+    int face_label = 0;
+  };
+  std::vector<Line> jump_lines;
+  void Check() const;  // throws std::invalid_argument naming what is wrong
+};
+
+struct ExactStageOptions {
+  // A cell of a face's arrangement is judged by its own pixels when at
+  // least this many pixel centres lie in it; smaller cells follow the
+  // neighbour they share most border with.
+  int min_cell_pixels = 8;
+  // A judged cell belongs to the face when at least this share of its
+  // pixels carry the face's label, and no other label has more.
+  double min_cell_share = 0.3;
+  void Check() const;  // throws std::invalid_argument naming the field
+};
+
+struct ExactStageResult {
+  BRep brep;
+  // Per face (ExactStageInput order): candidate lines and arrangement cells,
+  // and how many cells were kept, for the debug output and tests.
+  struct FaceReport {
+    int label = 0;
+    int candidate_lines = 0;
+    int cells = 0;
+    int kept_cells = 0;
+  };
+  std::vector<FaceReport> faces;
+  double milliseconds = 0.0;
+};
+
+ExactStageResult BuildBRep(const ExactStageInput& input,
+                           const ExactStageOptions& options = {});
+
+}  // namespace rangebrep
+
+#endif  // RANGEBREP_EXACT_STAGE_H_

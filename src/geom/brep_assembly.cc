@@ -1,0 +1,307 @@
+// The exact stage end to end (DESIGN.md "exact stage"): exact planes and
+// candidate lines, one arrangement per face, then the B-rep: a vertex is an
+// exact point, so faces that meet there share it by equality, not by an
+// epsilon (thesis 3.2.9's unification).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "geom/exact_geometry.h"
+
+namespace rangebrep {
+
+void ExactStageInput::Check() const {
+  camera.Check();
+  if (width <= 0 || height <= 0 || width != camera.width ||
+      height != camera.height) {
+    throw std::invalid_argument(
+        "exact stage: image size " + std::to_string(width) + "x" +
+        std::to_string(height) + " does not match the camera");
+  }
+  if (labels.size() != static_cast<size_t>(width) * height) {
+    throw std::invalid_argument("exact stage: labels do not match the size");
+  }
+  std::map<int, int> seen;
+  for (const Face& face : faces) {
+    if (face.label <= 0 || !seen.emplace(face.label, 0).second) {
+      throw std::invalid_argument("exact stage: face label " +
+                                  std::to_string(face.label) +
+                                  " is not positive or not unique");
+    }
+    if (!face.normal_cam.allFinite() || !std::isfinite(face.d) ||
+        face.normal_cam.squaredNorm() == 0) {
+      throw std::invalid_argument("exact stage: face " +
+                                  std::to_string(face.label) +
+                                  " has no finite plane");
+    }
+  }
+  for (const Line& line : jump_lines) {
+    if (!line.line_uv.allFinite() ||
+        (line.line_uv.x() == 0 && line.line_uv.y() == 0)) {
+      throw std::invalid_argument("exact stage: a jump line is not a line");
+    }
+  }
+}
+
+void ExactStageOptions::Check() const {
+  if (min_cell_pixels < 0) {
+    throw std::invalid_argument("exact stage: min_cell_pixels < 0");
+  }
+  if (!(min_cell_share >= 0 && min_cell_share <= 1)) {
+    throw std::invalid_argument("exact stage: min_cell_share not in [0, 1]");
+  }
+}
+
+namespace geom {
+namespace {
+
+struct LessXyz {
+  bool operator()(const Point3& a, const Point3& b) const {
+    return CGAL::compare_xyz(a, b) == CGAL::SMALLER;
+  }
+};
+
+// A loop as global vertex ids and the candidate line of each edge.
+struct IdLoop {
+  std::vector<int> vertices;
+  std::vector<int> lines;
+};
+struct IdFace {
+  int input_face = 0;
+  std::vector<IdLoop> loops;  // outer first
+};
+
+class Assembler {
+ public:
+  Assembler(const ExactStageInput& input, const ExactCamera& camera,
+            const std::vector<ExactPlane>& planes, const CandidateLines& lines)
+      : input_(input), camera_(camera), planes_(planes), lines_(lines) {}
+
+  // False (and nothing added) if a corner of the face is not in front of
+  // the camera on its plane.
+  bool AddFace(int input_face, const ImageFace& face) {
+    IdFace out{input_face, {}};
+    std::vector<const ImageLoop*> loops = {&face.outer};
+    for (const ImageLoop& hole : face.holes) loops.push_back(&hole);
+    std::vector<std::pair<Point3, Point2>> added;
+    for (const ImageLoop* loop : loops) {
+      IdLoop ids;
+      for (size_t k = 0; k < loop->points.size(); ++k) {
+        Point3 p;
+        if (!camera_.BackProject(planes_[input_face], loop->points[k], &p)) {
+          return false;
+        }
+        added.emplace_back(p, loop->points[k]);
+        ids.vertices.push_back(-1 - static_cast<int>(added.size() - 1));
+        ids.lines.push_back(loop->line[k]);
+      }
+      out.loops.push_back(std::move(ids));
+    }
+    for (IdLoop& loop : out.loops) {
+      for (int& v : loop.vertices) {
+        const auto& [p, uv] = added[-1 - v];
+        v = Intern(p, uv);
+      }
+    }
+    faces_.push_back(std::move(out));
+    return true;
+  }
+
+  BRep Finish() {
+    ConformRoofEdges();
+    BRep brep;
+    for (size_t v = 0; v < points_.size(); ++v) {
+      BRepVertex vertex;
+      for (int k = 0; k < 3; ++k) {
+        vertex.exact_cam[k] = ExactString(points_[v][k]);
+        vertex.point_cam[k] = RoundToNearest(points_[v][k]);
+      }
+      vertex.uv = {CGAL::to_double(uvs_[v].x()), CGAL::to_double(uvs_[v].y())};
+      brep.vertices.push_back(vertex);
+    }
+    std::map<std::pair<int, int>, int> edge_of;
+    for (size_t f = 0; f < faces_.size(); ++f) {
+      const IdFace& face = faces_[f];
+      const ExactStageInput::Face& in = input_.faces[face.input_face];
+      BRepFace out;
+      const ExactPlane& plane = planes_[face.input_face];
+      const Eigen::Vector3d n(CGAL::to_double(plane.nx),
+                              CGAL::to_double(plane.ny),
+                              CGAL::to_double(plane.nz));
+      out.normal_cam = n.normalized();
+      out.d = CGAL::to_double(plane.d) / n.norm();
+      out.region_label = in.label;
+      out.pixel_count = in.pixel_count;
+      for (size_t l = 0; l < face.loops.size(); ++l) {
+        const IdLoop& ids = face.loops[l];
+        BRepLoop loop;
+        loop.vertices = ids.vertices;
+        const size_t n_v = ids.vertices.size();
+        for (size_t k = 0; k < n_v; ++k) {
+          const int a = ids.vertices[k], b = ids.vertices[(k + 1) % n_v];
+          const auto key = std::minmax(a, b);
+          auto found = edge_of.find(key);
+          if (found == edge_of.end()) {
+            BRepEdge edge;
+            edge.v0 = a;
+            edge.v1 = b;
+            edge.kind = Kind(face.input_face, ids.lines[k], a, b);
+            edge.face_left = static_cast<int>(f);
+            found =
+                edge_of.emplace(key, static_cast<int>(brep.edges.size())).first;
+            brep.edges.push_back(edge);
+          } else {
+            BRepEdge& edge = brep.edges[found->second];
+            if (edge.v0 == b && edge.face_right < 0) {
+              edge.face_right = static_cast<int>(f);
+            }
+          }
+          loop.edges.push_back(found->second);
+        }
+        if (l == 0) {
+          out.outer = std::move(loop);
+        } else {
+          out.holes.push_back(std::move(loop));
+        }
+      }
+      brep.faces.push_back(std::move(out));
+    }
+    return brep;
+  }
+
+ private:
+  int Intern(const Point3& p, const Point2& uv) {
+    const auto found = id_of_.find(p);
+    if (found != id_of_.end()) return found->second;
+    const int id = static_cast<int>(points_.size());
+    id_of_.emplace(p, id);
+    points_.push_back(p);
+    uvs_.push_back(uv);
+    return id;
+  }
+
+  // A roof edge is shared by the two faces that meet there, but each face's
+  // arrangement has its own other lines, so one face may have a vertex on
+  // the shared edge that the other lacks (where a jump line ends on it):
+  // both get every vertex either has on that line, so the mesh is conforming.
+  void ConformRoofEdges() {
+    std::map<int, std::vector<int>> on_line;
+    for (const IdFace& face : faces_) {
+      for (const IdLoop& loop : face.loops) {
+        for (size_t k = 0; k < loop.vertices.size(); ++k) {
+          const int line = loop.lines[k];
+          if (line < 0 || lines_.lines[line].kind != LineKind::kRoof) continue;
+          on_line[line].push_back(loop.vertices[k]);
+          on_line[line].push_back(
+              loop.vertices[(k + 1) % loop.vertices.size()]);
+        }
+      }
+    }
+    for (auto& [line, ids] : on_line) {
+      std::sort(ids.begin(), ids.end());
+      ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    }
+    for (IdFace& face : faces_) {
+      for (IdLoop& loop : face.loops) {
+        IdLoop split;
+        const size_t n = loop.vertices.size();
+        for (size_t k = 0; k < n; ++k) {
+          const int a = loop.vertices[k], b = loop.vertices[(k + 1) % n];
+          const int line = loop.lines[k];
+          split.vertices.push_back(a);
+          split.lines.push_back(line);
+          const auto found = on_line.find(line);
+          if (found == on_line.end()) continue;
+          std::vector<int> between;
+          for (int c : found->second) {
+            if (CGAL::collinear_are_strictly_ordered_along_line(
+                    points_[a], points_[c], points_[b])) {
+              between.push_back(c);
+            }
+          }
+          std::sort(between.begin(), between.end(), [&](int x, int y) {
+            return CGAL::has_smaller_distance_to_point(points_[a], points_[x],
+                                                       points_[y]);
+          });
+          for (int c : between) {
+            split.vertices.push_back(c);
+            split.lines.push_back(line);
+          }
+        }
+        loop = std::move(split);
+      }
+    }
+  }
+
+  // The kind of face input_face's loop edge a -> b on candidate line.
+  EdgeKind Kind(int input_face, int line, int a, int b) const {
+    if (line < 0) return EdgeKind::kJump;
+    const CandidateLine& candidate = lines_.lines[line];
+    if (candidate.kind == LineKind::kBorder) return EdgeKind::kBorder;
+    if (candidate.kind == LineKind::kJump) return EdgeKind::kJump;
+    // The loop runs CCW seen from the sensor, the side the outward normal
+    // n points to, so n x (b - a) points from the edge into the face. The
+    // edge is convex where that direction goes behind the other face's
+    // plane (into the solid the other face bounds).
+    const ExactPlane& here = planes_[input_face];
+    const ExactPlane& there =
+        planes_[candidate.face_a == input_face ? candidate.face_b
+                                               : candidate.face_a];
+    const Kernel::Vector_3 inward = CGAL::cross_product(
+        Kernel::Vector_3(here.nx, here.ny, here.nz), points_[b] - points_[a]);
+    const FT towards =
+        there.nx * inward.x() + there.ny * inward.y() + there.nz * inward.z();
+    return CGAL::is_negative(towards) ? EdgeKind::kConvexRoof
+                                      : EdgeKind::kConcaveRoof;
+  }
+
+  const ExactStageInput& input_;
+  const ExactCamera& camera_;
+  const std::vector<ExactPlane>& planes_;
+  const CandidateLines& lines_;
+  std::map<Point3, int, LessXyz> id_of_;
+  std::vector<Point3> points_;
+  std::vector<Point2> uvs_;
+  std::vector<IdFace> faces_;
+};
+
+}  // namespace
+}  // namespace geom
+
+ExactStageResult BuildBRep(const ExactStageInput& input,
+                           const ExactStageOptions& options) {
+  using namespace geom;
+  input.Check();
+  options.Check();
+  const auto start = std::chrono::steady_clock::now();
+  const ExactCamera camera(input.camera);
+  std::vector<ExactPlane> planes;
+  for (const ExactStageInput::Face& face : input.faces) {
+    planes.push_back(MakeExactPlane(face, camera));
+  }
+  const CandidateLines lines = MakeCandidateLines(input, planes, camera);
+  Assembler assembler(input, camera, planes, lines);
+  ExactStageResult result;
+  for (size_t f = 0; f < input.faces.size(); ++f) {
+    const FaceArrangement arrangement =
+        ArrangeFace(input, static_cast<int>(f), lines, options);
+    ExactStageResult::FaceReport report;
+    report.label = input.faces[f].label;
+    report.candidate_lines = static_cast<int>(lines.per_face[f].size());
+    report.cells = arrangement.cells;
+    report.kept_cells = arrangement.kept_cells;
+    for (const ImageFace& component : arrangement.components) {
+      assembler.AddFace(static_cast<int>(f), component);
+    }
+    result.faces.push_back(report);
+  }
+  result.brep = assembler.Finish();
+  result.milliseconds = std::chrono::duration<double, std::milli>(
+                            std::chrono::steady_clock::now() - start)
+                            .count();
+  return result;
+}
+
+}  // namespace rangebrep

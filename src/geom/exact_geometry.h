@@ -1,0 +1,112 @@
+// Internal to src/geom/: the exact numbers of the exact stage. Includes
+// CGAL, so only geom/ .cc files include it (DESIGN.md: CGAL stays out of
+// public headers).
+#ifndef RANGEBREP_GEOM_EXACT_GEOMETRY_H_
+#define RANGEBREP_GEOM_EXACT_GEOMETRY_H_
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "rangebrep/camera.h"
+#include "rangebrep/exact_stage.h"
+
+namespace rangebrep::geom {
+
+using Kernel = CGAL::Epeck;
+using FT = Kernel::FT;
+using Point2 = Kernel::Point_2;
+using Line2 = Kernel::Line_2;
+using Point3 = Kernel::Point_3;
+
+// A face's plane n . X + d = 0, exact, oriented so that the sensor is on
+// its positive side (the outward normal points at the camera).
+struct ExactPlane {
+  FT nx, ny, nz, d;
+  FT Eval(const Point3& p) const {
+    return nx * p.x() + ny * p.y() + nz * p.z() + d;
+  }
+};
+
+// The camera as exact numbers: a pixel (u, v) sees the ray X(t) =
+// t * ((u - cx) / fx, (v - cy) / fy, 1) (pinhole, t = Z) or
+// ((u - cx) s, (v - cy) s, t) (orthographic). Along such a ray a plane's
+// n . X(t) + d is alpha(u, v) t + beta(u, v), with alpha and beta affine in
+// (u, v) and one of them constant, so the image of a plane-plane
+// intersection is a line (thesis 3.2.7, exactly).
+struct ExactCamera {
+  bool pinhole = true;
+  FT cx, cy, fx, fy, pixel_size;
+  explicit ExactCamera(const Camera& camera);
+  // Coefficients (a, b, c) of alpha and beta: a u + b v + c.
+  std::array<FT, 3> Alpha(const ExactPlane& plane) const;
+  std::array<FT, 3> Beta(const ExactPlane& plane) const;
+  // The image line where two planes meet; false if they meet in no line
+  // seen by the camera (parallel, or their line is along a ray).
+  bool RoofLine(const ExactPlane& a, const ExactPlane& b, Line2* line) const;
+  // The point of `plane` seen at image point uv; false if the ray misses it
+  // (parallel) or meets it behind the sensor.
+  bool BackProject(const ExactPlane& plane, const Point2& uv,
+                   Point3* point) const;
+};
+
+ExactPlane MakeExactPlane(const ExactStageInput::Face& face,
+                          const ExactCamera& camera);
+
+enum class LineKind { kRoof, kJump, kBorder };
+
+// A candidate boundary line in the image, shared by the faces it may bound.
+struct CandidateLine {
+  Line2 line;
+  LineKind kind = LineKind::kJump;
+  int face_a = -1;  // roof: the two faces (indices into input.faces)
+  int face_b = -1;
+  int jump = -1;  // jump: index into input.jump_lines
+};
+
+struct CandidateLines {
+  std::vector<CandidateLine> lines;
+  std::vector<std::vector<int>> per_face;  // line indices, per input face
+};
+
+// Roof lines of roof-adjacent faces, jump lines of the face and of the
+// faces beside it, and the image border (thesis 3.2.7 "combine", but only
+// between adjacent regions, DESIGN.md). The first four lines are the image
+// border.
+CandidateLines MakeCandidateLines(const ExactStageInput& input,
+                                  const std::vector<ExactPlane>& planes,
+                                  const ExactCamera& camera);
+
+// One kept component of a face's arrangement: loops as image points, CCW
+// seen from the sensor for the outer one, CW for holes; line[k] is the
+// candidate line the edge from point k to point k + 1 lies on.
+struct ImageLoop {
+  std::vector<Point2> points;
+  std::vector<int> line;
+};
+struct ImageFace {
+  ImageLoop outer;
+  std::vector<ImageLoop> holes;
+};
+struct FaceArrangement {
+  std::vector<ImageFace> components;
+  int cells = 0;
+  int kept_cells = 0;
+};
+
+// The face's exact Arrangement_2 of its candidate lines, cells kept by the
+// support of the face's pixels ("compare"), their union's loops.
+FaceArrangement ArrangeFace(const ExactStageInput& input, int face,
+                            const CandidateLines& lines,
+                            const ExactStageOptions& options);
+
+// The exact value of x as "p/q" (or "p") in lowest terms, and rounded once
+// to the nearest double.
+std::string ExactString(const FT& x);
+double RoundToNearest(const FT& x);
+
+}  // namespace rangebrep::geom
+
+#endif  // RANGEBREP_GEOM_EXACT_GEOMETRY_H_

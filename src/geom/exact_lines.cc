@@ -1,0 +1,177 @@
+// Exact planes, the camera's exact image map, and each face's candidate
+// boundary lines (thesis 3.2.7, "combine").
+#include <gmp.h>
+#include <mpfr.h>
+
+#include <cstring>
+#include <map>
+#include <sstream>
+
+#include "geom/exact_geometry.h"
+
+namespace rangebrep::geom {
+
+ExactCamera::ExactCamera(const Camera& camera)
+    : pinhole(camera.IsPinhole()),
+      cx(camera.cx),
+      cy(camera.cy),
+      fx(camera.fx),
+      fy(camera.fy),
+      pixel_size(camera.pixel_size) {}
+
+std::array<FT, 3> ExactCamera::Alpha(const ExactPlane& p) const {
+  if (!pinhole) return {FT(0), FT(0), p.nz};
+  const FT a = p.nx / fx, b = p.ny / fy;
+  return {a, b, p.nz - a * cx - b * cy};
+}
+
+std::array<FT, 3> ExactCamera::Beta(const ExactPlane& p) const {
+  if (pinhole) return {FT(0), FT(0), p.d};
+  const FT a = p.nx * pixel_size, b = p.ny * pixel_size;
+  return {a, b, p.d - a * cx - b * cy};
+}
+
+bool ExactCamera::RoofLine(const ExactPlane& p, const ExactPlane& q,
+                           Line2* line) const {
+  // alpha_p beta_q - alpha_q beta_p = 0, where one factor of each product is
+  // a constant (the c of its coefficients).
+  const std::array<FT, 3> alpha_p = Alpha(p), alpha_q = Alpha(q);
+  const std::array<FT, 3> beta_p = Beta(p), beta_q = Beta(q);
+  std::array<FT, 3> m;
+  for (int k = 0; k < 3; ++k) {
+    m[k] = pinhole ? alpha_p[k] * beta_q[2] - alpha_q[k] * beta_p[2]
+                   : alpha_p[2] * beta_q[k] - alpha_q[2] * beta_p[k];
+  }
+  if (CGAL::is_zero(m[0]) && CGAL::is_zero(m[1])) return false;
+  *line = Line2(m[0], m[1], m[2]);
+  return true;
+}
+
+bool ExactCamera::BackProject(const ExactPlane& plane, const Point2& uv,
+                              Point3* point) const {
+  const std::array<FT, 3> alpha = Alpha(plane), beta = Beta(plane);
+  const FT a = alpha[0] * uv.x() + alpha[1] * uv.y() + alpha[2];
+  if (CGAL::is_zero(a)) return false;
+  const FT t = -(beta[0] * uv.x() + beta[1] * uv.y() + beta[2]) / a;
+  if (pinhole) {
+    if (!CGAL::is_positive(t)) return false;
+    *point = Point3(t * (uv.x() - cx) / fx, t * (uv.y() - cy) / fy, t);
+  } else {
+    *point = Point3((uv.x() - cx) * pixel_size, (uv.y() - cy) * pixel_size, t);
+  }
+  return true;
+}
+
+ExactPlane MakeExactPlane(const ExactStageInput::Face& face,
+                          const ExactCamera& camera) {
+  ExactPlane plane{FT(face.normal_cam.x()), FT(face.normal_cam.y()),
+                   FT(face.normal_cam.z()), FT(face.d)};
+  // The sensor on the positive side: the camera centre (pinhole), or
+  // z = -infinity (orthographic).
+  const bool flip =
+      camera.pinhole ? CGAL::is_negative(plane.d) : CGAL::is_positive(plane.nz);
+  if (flip) plane = ExactPlane{-plane.nx, -plane.ny, -plane.nz, -plane.d};
+  return plane;
+}
+
+namespace {
+
+void AddUnique(const std::vector<CandidateLine>& lines, int id,
+               std::vector<int>* face_lines) {
+  const Line2& line = lines[id].line;
+  for (int other : *face_lines) {
+    const Line2& l = lines[other].line;
+    if (l == line || l == line.opposite()) return;
+  }
+  face_lines->push_back(id);
+}
+
+}  // namespace
+
+CandidateLines MakeCandidateLines(const ExactStageInput& input,
+                                  const std::vector<ExactPlane>& planes,
+                                  const ExactCamera& camera) {
+  const int faces = static_cast<int>(input.faces.size());
+  CandidateLines out;
+  out.per_face.resize(faces);
+  std::map<int, int> index_of_label;
+  for (int f = 0; f < faces; ++f) index_of_label[input.faces[f].label] = f;
+
+  // The image border: pixel centres are integers, so the frame is half a
+  // pixel outside them.
+  const FT half(0.5);
+  const FT right = FT(input.width) - half, bottom = FT(input.height) - half;
+  for (const Line2& border :
+       {Line2(FT(1), FT(0), half), Line2(FT(1), FT(0), -right),
+        Line2(FT(0), FT(1), half), Line2(FT(0), FT(1), -bottom)}) {
+    out.lines.push_back({border, LineKind::kBorder});
+  }
+  for (int f = 0; f < faces; ++f) {
+    for (int k = 0; k < 4; ++k) out.per_face[f].push_back(k);
+  }
+
+  std::vector<std::vector<int>> neighbours(faces);
+  for (const RegionAdjacency& adjacency : input.adjacency) {
+    const auto a = index_of_label.find(adjacency.label_a);
+    const auto b = index_of_label.find(adjacency.label_b);
+    if (a == index_of_label.end() || b == index_of_label.end()) continue;
+    neighbours[a->second].push_back(b->second);
+    neighbours[b->second].push_back(a->second);
+    if (adjacency.kind == BorderKind::kJump) continue;
+    Line2 line;
+    if (!camera.RoofLine(planes[a->second], planes[b->second], &line)) continue;
+    const int id = static_cast<int>(out.lines.size());
+    out.lines.push_back({line, LineKind::kRoof, a->second, b->second});
+    AddUnique(out.lines, id, &out.per_face[a->second]);
+    AddUnique(out.lines, id, &out.per_face[b->second]);
+  }
+
+  // A jump line bounds its own face, and may bound the faces beside it
+  // (an occluded face ends where its occluder's outline passes).
+  for (size_t j = 0; j < input.jump_lines.size(); ++j) {
+    const ExactStageInput::Line& jump = input.jump_lines[j];
+    const auto owner = index_of_label.find(jump.face_label);
+    if (owner == index_of_label.end()) continue;
+    const int id = static_cast<int>(out.lines.size());
+    out.lines.push_back({Line2(FT(jump.line_uv.x()), FT(jump.line_uv.y()),
+                               FT(jump.line_uv.z())),
+                         LineKind::kJump, -1, -1, static_cast<int>(j)});
+    AddUnique(out.lines, id, &out.per_face[owner->second]);
+    for (int n : neighbours[owner->second]) {
+      AddUnique(out.lines, id, &out.per_face[n]);
+    }
+  }
+  return out;
+}
+
+std::string ExactString(const FT& x) {
+  std::ostringstream text;
+  text << CGAL::exact(x);
+  mpq_t q;
+  mpq_init(q);
+  mpq_set_str(q, text.str().c_str(), 10);
+  mpq_canonicalize(q);
+  char* digits = mpq_get_str(nullptr, 10, q);
+  std::string out(digits);
+  void (*free_function)(void*, size_t);
+  mp_get_memory_functions(nullptr, nullptr, &free_function);
+  free_function(digits, std::strlen(digits) + 1);
+  mpq_clear(q);
+  return out;
+}
+
+double RoundToNearest(const FT& x) {
+  const std::string text = ExactString(x);
+  mpq_t q;
+  mpq_init(q);
+  mpq_set_str(q, text.c_str(), 10);
+  mpfr_t f;
+  mpfr_init2(f, 53);
+  mpfr_set_q(f, q, MPFR_RNDN);
+  const double out = mpfr_get_d(f, MPFR_RNDN);
+  mpfr_clear(f);
+  mpq_clear(q);
+  return out;
+}
+
+}  // namespace rangebrep::geom

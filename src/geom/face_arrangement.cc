@@ -1,0 +1,280 @@
+// One face's exact arrangement of its candidate lines, the cells its pixels
+// support, and the loops of their union (thesis 3.2.7 "compare", 3.2.8 and
+// 3.2.9, done on an Arrangement_2 instead of pairwise line intersections).
+#include <CGAL/Arr_extended_dcel.h>
+#include <CGAL/Arr_segment_traits_2.h>
+#include <CGAL/Arrangement_2.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "geom/exact_geometry.h"
+
+namespace rangebrep::geom {
+namespace {
+
+using Traits = CGAL::Arr_segment_traits_2<Kernel>;
+// Face data: -1 undecided, 0 not the face's, 1 the face's.
+using Dcel = CGAL::Arr_face_extended_dcel<Traits, int>;
+using Arrangement = CGAL::Arrangement_2<Traits, Dcel>;
+using Segment2 = Kernel::Segment_2;
+using Rect = Kernel::Iso_rectangle_2;
+
+struct PixelBox {
+  int u0, v0, u1, v1;  // inclusive
+};
+
+bool FaceBox(const ExactStageInput& input, int label, PixelBox* box) {
+  *box = {input.width, input.height, -1, -1};
+  for (int v = 0; v < input.height; ++v) {
+    const int* row = input.labels.data() + static_cast<size_t>(v) * input.width;
+    for (int u = 0; u < input.width; ++u) {
+      if (row[u] != label) continue;
+      box->u0 = std::min(box->u0, u);
+      box->u1 = std::max(box->u1, u);
+      box->v0 = std::min(box->v0, v);
+      box->v1 = std::max(box->v1, v);
+    }
+  }
+  return box->u1 >= 0;
+}
+
+// Pixels whose centres lie in a convex cell: the face's own, all.
+struct CellCount {
+  int own = 0;
+  int total = 0;
+  int most_other = 0;  // the largest count of any other label
+};
+
+CellCount CountPixels(const ExactStageInput& input, int label,
+                      Arrangement::Face_const_handle cell,
+                      std::vector<int>* other_counts) {
+  std::vector<double> xs, ys;
+  auto edge = cell->outer_ccb();
+  do {
+    xs.push_back(CGAL::to_double(edge->source()->point().x()));
+    ys.push_back(CGAL::to_double(edge->source()->point().y()));
+  } while (++edge != cell->outer_ccb());
+  const int n = static_cast<int>(xs.size());
+  const double y_min = *std::min_element(ys.begin(), ys.end());
+  const double y_max = *std::max_element(ys.begin(), ys.end());
+  CellCount count;
+  std::vector<int> touched;
+  const int v_begin = std::max(0, static_cast<int>(std::ceil(y_min)));
+  const int v_end =
+      std::min(input.height - 1, static_cast<int>(std::floor(y_max)));
+  for (int v = v_begin; v <= v_end; ++v) {
+    // Cells are convex (a line arrangement clipped to a rectangle): one
+    // interval per row.
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (int k = 0; k < n; ++k) {
+      const double ya = ys[k], yb = ys[(k + 1) % n];
+      const double xa = xs[k], xb = xs[(k + 1) % n];
+      if (v < std::min(ya, yb) || v > std::max(ya, yb)) continue;
+      if (ya == yb) {
+        lo = std::min({lo, xa, xb});
+        hi = std::max({hi, xa, xb});
+      } else {
+        const double x = xa + (v - ya) * (xb - xa) / (yb - ya);
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+    }
+    const int u_begin = std::max(0, static_cast<int>(std::ceil(lo)));
+    const int u_end =
+        std::min(input.width - 1, static_cast<int>(std::floor(hi)));
+    const int* row = input.labels.data() + static_cast<size_t>(v) * input.width;
+    for (int u = u_begin; u <= u_end; ++u) {
+      ++count.total;
+      const int l = row[u];
+      if (l == label) {
+        ++count.own;
+      } else if (l > 0) {
+        if ((*other_counts)[l]++ == 0) touched.push_back(l);
+      }
+    }
+  }
+  for (int l : touched) {
+    count.most_other = std::max(count.most_other, (*other_counts)[l]);
+    (*other_counts)[l] = 0;
+  }
+  return count;
+}
+
+// Small cells take the state of the decided neighbours they share the most
+// border with (outside the rectangle counts as not the face's).
+void DecideSmallCells(Arrangement* arr) {
+  for (int pass = 0; pass < 16; ++pass) {
+    bool changed = false;
+    for (auto cell = arr->faces_begin(); cell != arr->faces_end(); ++cell) {
+      if (cell->data() != -1) continue;
+      double length[2] = {0, 0};
+      auto edge = cell->outer_ccb();
+      do {
+        const int state = edge->twin()->face()->data();
+        if (state >= 0) {
+          length[state] += std::sqrt(CGAL::to_double(CGAL::squared_distance(
+              edge->source()->point(), edge->target()->point())));
+        }
+      } while (++edge != cell->outer_ccb());
+      if (length[0] == 0 && length[1] == 0) continue;
+      cell->set_data(length[1] > length[0] ? 1 : 0);
+      changed = true;
+    }
+    if (!changed) break;
+  }
+  for (auto cell = arr->faces_begin(); cell != arr->faces_end(); ++cell) {
+    if (cell->data() == -1) cell->set_data(0);
+  }
+}
+
+// The loop of a CCB as image points, without the vertices where it goes
+// straight on (a removed line crossed there), reversed into the sensor's
+// orientation (the image's v axis points down).
+ImageLoop ReadLoop(Arrangement::Ccb_halfedge_const_circulator first,
+                   const CandidateLines& lines,
+                   const std::vector<int>& face_lines) {
+  std::vector<Point2> points;
+  auto edge = first;
+  do {
+    points.push_back(edge->source()->point());
+  } while (++edge != first);
+  std::vector<Point2> corners;
+  const size_t n = points.size();
+  for (size_t k = 0; k < n; ++k) {
+    if (!CGAL::collinear(points[(k + n - 1) % n], points[k],
+                         points[(k + 1) % n])) {
+      corners.push_back(points[k]);
+    }
+  }
+  std::reverse(corners.begin(), corners.end());
+  ImageLoop loop;
+  loop.points = corners;
+  for (size_t k = 0; k < corners.size(); ++k) {
+    const Point2& p = corners[k];
+    const Point2& q = corners[(k + 1) % corners.size()];
+    int on = -1;
+    for (int id : face_lines) {
+      if (lines.lines[id].line.has_on(p) && lines.lines[id].line.has_on(q)) {
+        on = id;
+        break;
+      }
+    }
+    loop.line.push_back(on);
+  }
+  return loop;
+}
+
+// Arranges the face within rect; false if a kept cell reaches a side of
+// rect that is not the image border (the rectangle was too small).
+bool ArrangeIn(const ExactStageInput& input, int face,
+               const CandidateLines& lines, const ExactStageOptions& options,
+               const Rect& rect, const Rect& image, FaceArrangement* out) {
+  const int label = input.faces[face].label;
+  std::vector<Segment2> segments;
+  for (int k = 0; k < 4; ++k) {
+    segments.emplace_back(rect.vertex(k), rect.vertex((k + 1) % 4));
+  }
+  const std::vector<int>& face_lines = lines.per_face[face];
+  for (int id : face_lines) {
+    if (lines.lines[id].kind == LineKind::kBorder) continue;
+    const auto cut = CGAL::intersection(rect, lines.lines[id].line);
+    if (!cut) continue;
+    if (const Segment2* s = boost::get<Segment2>(&*cut)) {
+      if (!s->is_degenerate()) segments.push_back(*s);
+    }
+  }
+  Arrangement arr;
+  CGAL::insert(arr, segments.begin(), segments.end());
+
+  int max_label = 0;
+  for (const ExactStageInput::Face& f : input.faces) {
+    max_label = std::max(max_label, f.label);
+  }
+  std::vector<int> other_counts(max_label + 1, 0);
+  out->cells = 0;
+  for (auto cell = arr.faces_begin(); cell != arr.faces_end(); ++cell) {
+    if (cell->is_unbounded()) {
+      cell->set_data(0);
+      continue;
+    }
+    ++out->cells;
+    const CellCount count = CountPixels(input, label, cell, &other_counts);
+    if (count.total < options.min_cell_pixels) {
+      cell->set_data(-1);
+    } else {
+      const bool own = count.own >= options.min_cell_share * count.total &&
+                       count.own >= count.most_other;
+      cell->set_data(own ? 1 : 0);
+    }
+  }
+  DecideSmallCells(&arr);
+
+  // A kept cell on a side of rect inside the image: rect was too small.
+  for (auto edge = arr.edges_begin(); edge != arr.edges_end(); ++edge) {
+    if (edge->face()->data() == edge->twin()->face()->data()) continue;
+    const Segment2 s(edge->source()->point(), edge->target()->point());
+    for (int k = 0; k < 4; ++k) {
+      const Segment2 side(rect.vertex(k), rect.vertex((k + 1) % 4));
+      const Segment2 frame(image.vertex(k), image.vertex((k + 1) % 4));
+      if (side != frame && side.supporting_line().has_on(s.source()) &&
+          side.supporting_line().has_on(s.target())) {
+        return false;
+      }
+    }
+  }
+
+  out->kept_cells = 0;
+  for (auto cell = arr.faces_begin(); cell != arr.faces_end(); ++cell) {
+    out->kept_cells += cell->data() == 1;
+  }
+  // The union of the kept cells: drop every edge with the same state on
+  // both sides.
+  std::vector<Arrangement::Halfedge_handle> inner;
+  for (auto edge = arr.edges_begin(); edge != arr.edges_end(); ++edge) {
+    if (edge->face()->data() == edge->twin()->face()->data()) {
+      inner.push_back(edge);
+    }
+  }
+  for (auto edge : inner) arr.remove_edge(edge);
+
+  out->components.clear();
+  for (auto cell = arr.faces_begin(); cell != arr.faces_end(); ++cell) {
+    if (cell->data() != 1) continue;
+    ImageFace component;
+    component.outer = ReadLoop(cell->outer_ccb(), lines, face_lines);
+    for (auto hole = cell->inner_ccbs_begin(); hole != cell->inner_ccbs_end();
+         ++hole) {
+      component.holes.push_back(ReadLoop(*hole, lines, face_lines));
+    }
+    out->components.push_back(std::move(component));
+  }
+  return true;
+}
+
+}  // namespace
+
+FaceArrangement ArrangeFace(const ExactStageInput& input, int face,
+                            const CandidateLines& lines,
+                            const ExactStageOptions& options) {
+  FaceArrangement out;
+  PixelBox box;
+  if (!FaceBox(input, input.faces[face].label, &box)) return out;
+  const Rect image(Point2(-0.5, -0.5),
+                   Point2(input.width - 0.5, input.height - 0.5));
+  // First within the face's bounding box and a margin (most cells of the
+  // arrangement of the whole image are far from the face), then, if the
+  // face reaches the margin, in the whole image.
+  const int margin =
+      std::max(8, std::max(box.u1 - box.u0, box.v1 - box.v0) / 4);
+  const Rect near(Point2(std::max(box.u0 - margin, 0) - 0.5,
+                         std::max(box.v0 - margin, 0) - 0.5),
+                  Point2(std::min(box.u1 + margin, input.width - 1) + 0.5,
+                         std::min(box.v1 + margin, input.height - 1) + 0.5));
+  if (!ArrangeIn(input, face, lines, options, near, image, &out)) {
+    ArrangeIn(input, face, lines, options, image, image, &out);
+  }
+  return out;
+}
+
+}  // namespace rangebrep::geom

@@ -1,0 +1,270 @@
+// The exact stage fed exact planes, true labels and exact jump lines of
+// known polyhedra: the B-rep must be the true visible B-rep, as exact
+// rationals (issue 4, "Exact regression tests").
+#include "rangebrep/exact_stage.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "exact_fixture.h"
+#include "grid_fixture.h"
+#include "rangebrep/brep.h"
+#include "rangebrep/render.h"
+#include "rangebrep/synth.h"
+
+namespace rangebrep::testing {
+namespace {
+
+Polyhedron Moved(Polyhedron p, const Eigen::Vector3d& t) {
+  for (auto& v : p.vertices) v += t;
+  return p;
+}
+
+Camera TestPinhole() {
+  Camera camera = PinholeCamera(320, 240, 500.0);  // cx 159.5, cy 119.5
+  return camera;
+}
+
+using ExactXyz = std::array<mpq_class, 3>;
+
+std::set<std::array<std::string, 3>> VertexStrings(const BRep& brep) {
+  std::set<std::array<std::string, 3>> out;
+  for (const BRepVertex& v : brep.vertices) out.insert(v.exact_cam);
+  return out;
+}
+
+std::set<std::array<std::string, 3>> IntegerStrings(
+    const std::vector<Eigen::Vector3d>& points) {
+  std::set<std::array<std::string, 3>> out;
+  for (const Eigen::Vector3d& p : points) {
+    out.insert({std::to_string(static_cast<long>(p.x())),
+                std::to_string(static_cast<long>(p.y())),
+                std::to_string(static_cast<long>(p.z()))});
+  }
+  return out;
+}
+
+int CountKind(const BRep& brep, EdgeKind kind) {
+  int n = 0;
+  for (const BRepEdge& e : brep.edges) n += e.kind == kind;
+  return n;
+}
+
+// What every B-rep must satisfy: each face's vertices exactly on its input
+// plane, outer loops CCW seen from the sensor, holes CW, every edge used by
+// its faces as recorded, roof edges with a face on each side, and the mesh
+// rendered back into the image seeing the true face at almost every pixel.
+void ExpectValid(const ExactScene& scene, const ExactStageResult& result) {
+  const BRep& brep = result.brep;
+  const ExactStageInput& in = scene.input;
+  std::map<int, const ExactStageInput::Face*> face_of;
+  for (const auto& f : in.faces) face_of[f.label] = &f;
+  for (size_t f = 0; f < brep.faces.size(); ++f) {
+    const BRepFace& face = brep.faces[f];
+    const ExactStageInput::Face& plane = *face_of.at(face.region_label);
+    std::vector<const BRepLoop*> loops = {&face.outer};
+    for (const BRepLoop& hole : face.holes) loops.push_back(&hole);
+    for (size_t l = 0; l < loops.size(); ++l) {
+      const BRepLoop& loop = *loops[l];
+      ASSERT_GE(loop.vertices.size(), 3u);
+      ASSERT_EQ(loop.vertices.size(), loop.edges.size());
+      std::vector<Eigen::Vector3d> points;
+      for (size_t k = 0; k < loop.vertices.size(); ++k) {
+        const BRepVertex& v = brep.vertices[loop.vertices[k]];
+        const ExactXyz x = ExactPoint(v);
+        const mpq_class side = mpq_class(plane.normal_cam.x()) * x[0] +
+                               mpq_class(plane.normal_cam.y()) * x[1] +
+                               mpq_class(plane.normal_cam.z()) * x[2] +
+                               mpq_class(plane.d);
+        EXPECT_EQ(side, 0) << "face " << face.region_label << " vertex "
+                           << loop.vertices[k] << " is off its plane";
+        points.push_back(v.point_cam);
+        const BRepEdge& e = brep.edges[loop.edges[k]];
+        const int a = loop.vertices[k];
+        const int b = loop.vertices[(k + 1) % loop.vertices.size()];
+        const bool forward = e.v0 == a && e.v1 == b;
+        const bool backward = e.v0 == b && e.v1 == a;
+        ASSERT_TRUE(forward || backward);
+        EXPECT_EQ(forward ? e.face_left : e.face_right, static_cast<int>(f));
+      }
+      // Towards the sensor: the normal against the ray to the loop.
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      for (const auto& p : points) centroid += p / points.size();
+      const Eigen::Vector3d towards_sensor = in.camera.IsPinhole()
+                                                 ? Eigen::Vector3d(-centroid)
+                                                 : Eigen::Vector3d(0, 0, -1);
+      const double facing = NewellNormal(points).dot(towards_sensor);
+      if (l == 0) {
+        EXPECT_GT(facing, 0) << "outer loop of face " << face.region_label;
+      } else {
+        EXPECT_LT(facing, 0) << "hole of face " << face.region_label;
+      }
+    }
+  }
+  for (const BRepEdge& e : brep.edges) {
+    if (e.kind == EdgeKind::kConvexRoof || e.kind == EdgeKind::kConcaveRoof) {
+      EXPECT_GE(e.face_left, 0);
+      EXPECT_GE(e.face_right, 0);
+    } else {
+      EXPECT_EQ(e.face_right, -1);
+    }
+  }
+  // Rendered back, the B-rep's faces are the true faces.
+  std::vector<RenderFace> render;
+  for (const BRepFace& face : brep.faces) {
+    RenderFace r;
+    std::vector<const BRepLoop*> loops = {&face.outer};
+    for (const BRepLoop& hole : face.holes) loops.push_back(&hole);
+    for (const BRepLoop* loop : loops) {
+      std::vector<Eigen::Vector3d> points;
+      for (int v : loop->vertices) points.push_back(brep.vertices[v].point_cam);
+      r.loops.push_back(points);
+    }
+    render.push_back(r);
+  }
+  const RenderResult back = RenderFaces(render, in.camera);
+  int same = 0, total = 0;
+  for (size_t i = 0; i < in.labels.size(); ++i) {
+    const int label =
+        back.face[i] < 0 ? 0 : brep.faces[back.face[i]].region_label;
+    if (in.labels[i] == 0 && label == 0) continue;
+    ++total;
+    same += label == in.labels[i];
+  }
+  EXPECT_GE(same, total - total / 200) << same << " of " << total;
+}
+
+TEST(ExactStage, BoxGivesItsSevenVisibleCornersExactly) {
+  const Polyhedron box = Moved(MakeBox({30, 30, 30}), {30, 20, 220});
+  const ExactScene scene = MakeExactScene({box}, TestPinhole());
+  ASSERT_EQ(scene.input.faces.size(), 3u);
+  const ExactStageResult result = BuildBRep(scene.input);
+  ExpectValid(scene, result);
+  const BRep& brep = result.brep;
+  EXPECT_EQ(brep.faces.size(), 3u);
+  std::vector<Eigen::Vector3d> corners;
+  for (const Eigen::Vector3d& v : box.vertices) {
+    if (v != Eigen::Vector3d(45, 35, 235)) corners.push_back(v);  // hidden
+  }
+  EXPECT_EQ(VertexStrings(brep), IntegerStrings(corners));
+  EXPECT_EQ(brep.edges.size(), 9u);
+  EXPECT_EQ(CountKind(brep, EdgeKind::kConvexRoof), 3);
+  EXPECT_EQ(CountKind(brep, EdgeKind::kJump), 6);
+  for (const BRepFace& face : brep.faces) {
+    EXPECT_EQ(face.outer.vertices.size(), 4u);
+    EXPECT_TRUE(face.holes.empty());
+  }
+}
+
+TEST(ExactStage, OrthographicBoxToo) {
+  Camera camera = OrthoCamera(200, 160, 0.5);  // cx 99.5, cy 79.5
+  // Edges along the columns of a rational rotation (quaternion (2,1,1,1)),
+  // times 3: integer corners, three faces seen.
+  const Eigen::Vector3d e1(9, 18, -6), e2(-6, 9, 18), e3(18, -6, 9);
+  std::vector<Eigen::Vector3d> corners;
+  for (int k = 0; k < 8; ++k) {
+    corners.push_back(Eigen::Vector3d(-10, -10, 100) + (k & 1) * e1 +
+                      ((k >> 1) & 1) * e2 + ((k >> 2) & 1) * e3);
+  }
+  const Polyhedron tilted = MakeConvexHull(corners);
+  const ExactScene scene = MakeExactScene({tilted}, camera);
+  const ExactStageResult result = BuildBRep(scene.input);
+  ExpectValid(scene, result);
+  EXPECT_EQ(result.brep.faces.size(), 3u);
+  std::vector<Eigen::Vector3d> seen;
+  for (const auto& [o, v, unused] : scene.visible_vertices) {
+    seen.push_back(tilted.vertices[v]);
+  }
+  EXPECT_EQ(VertexStrings(result.brep), IntegerStrings(seen));
+}
+
+TEST(ExactStage, LPrismHasANonConvexFaceAndAConcaveEdge) {
+  const Polyhedron l = Moved(
+      MakePrism({{0, 0}, {30, 0}, {30, 10}, {10, 10}, {10, 30}, {0, 30}}, 20),
+      {-45, -40, 210});
+  const ExactScene scene = MakeExactScene({l}, TestPinhole());
+  ASSERT_EQ(scene.input.faces.size(), 5u);  // the front and four walls
+  const ExactStageResult result = BuildBRep(scene.input);
+  ExpectValid(scene, result);
+  const BRep& brep = result.brep;
+  ASSERT_EQ(brep.faces.size(), 5u);
+  int six = 0;
+  for (const BRepFace& face : brep.faces)
+    six += face.outer.vertices.size() == 6;
+  EXPECT_EQ(six, 1);  // the L
+  EXPECT_EQ(CountKind(brep, EdgeKind::kConcaveRoof), 1);
+  EXPECT_EQ(CountKind(brep, EdgeKind::kConvexRoof), 6);
+  std::vector<Eigen::Vector3d> seen;
+  for (const auto& [o, v, unused] : scene.visible_vertices) {
+    seen.push_back(l.vertices[v]);
+  }
+  EXPECT_EQ(VertexStrings(brep), IntegerStrings(seen));
+}
+
+TEST(ExactStage, PyramidApexIsOneVertexOfFourFaces) {
+  const Polyhedron pyramid = MakeConvexHull({{-30, -30, 230},
+                                             {30, -30, 230},
+                                             {30, 30, 230},
+                                             {-30, 30, 230},
+                                             {0, 0, 190}});
+  const ExactScene scene = MakeExactScene({pyramid}, TestPinhole());
+  ASSERT_EQ(scene.input.faces.size(), 4u);
+  const ExactStageResult result = BuildBRep(scene.input);
+  ExpectValid(scene, result);
+  const BRep& brep = result.brep;
+  EXPECT_EQ(VertexStrings(brep), IntegerStrings(pyramid.vertices));
+  EXPECT_EQ(CountKind(brep, EdgeKind::kConvexRoof), 4);
+  EXPECT_EQ(CountKind(brep, EdgeKind::kJump), 4);
+  for (const BRepFace& face : brep.faces) {
+    EXPECT_EQ(face.outer.vertices.size(), 3u);
+  }
+}
+
+TEST(ExactStage, ThroughHoleGivesAFaceWithAHole) {
+  const Polyhedron frame =
+      Moved(MakeExtrusion({{-30, -30}, {30, -30}, {30, 30}, {-30, 30}},
+                          {{{-12, -12}, {-12, 12}, {12, 12}, {12, -12}}}, 30),
+            {0, 0, 200});
+  const ExactScene scene = MakeExactScene({frame}, TestPinhole());
+  ASSERT_EQ(scene.input.faces.size(), 5u);  // the front and four walls
+  const ExactStageResult result = BuildBRep(scene.input);
+  ExpectValid(scene, result);
+  const BRep& brep = result.brep;
+  int with_hole = 0;
+  for (const BRepFace& face : brep.faces) {
+    if (face.holes.empty()) continue;
+    ++with_hole;
+    EXPECT_EQ(face.outer.vertices.size(), 4u);
+    EXPECT_EQ(face.holes[0].vertices.size(), 4u);
+  }
+  EXPECT_EQ(with_hole, 1);
+  EXPECT_EQ(brep.vertices.size(), 12u);
+  EXPECT_EQ(CountKind(brep, EdgeKind::kConvexRoof), 4);   // the hole's rim
+  EXPECT_EQ(CountKind(brep, EdgeKind::kConcaveRoof), 4);  // its corners
+  EXPECT_EQ(CountKind(brep, EdgeKind::kJump), 8);
+  std::vector<Eigen::Vector3d> seen;
+  for (const auto& [o, v, unused] : scene.visible_vertices) {
+    seen.push_back(frame.vertices[v]);
+  }
+  EXPECT_EQ(VertexStrings(brep), IntegerStrings(seen));
+}
+
+TEST(ExactStage, OccludedFacesEndAtTheOccludersOutline) {
+  const Polyhedron back = Moved(MakeBox({60, 40, 40}), {0, 0, 300});
+  const Polyhedron front = Moved(MakeBox({20, 20, 20}), {15, 15, 200});
+  const ExactScene scene = MakeExactScene({back, front}, TestPinhole());
+  const ExactStageResult result = BuildBRep(scene.input);
+  ExpectValid(scene, result);
+  EXPECT_EQ(result.brep.faces.size(), scene.input.faces.size());
+  // The front box is whole; its corners are exact.
+  const std::set<std::array<std::string, 3>> vertices =
+      VertexStrings(result.brep);
+  for (const auto& [o, v, unused] : scene.visible_vertices) {
+    if (o != 1) continue;
+    EXPECT_EQ(vertices.count(*IntegerStrings({front.vertices[v]}).begin()), 1u);
+  }
+}
+
+}  // namespace
+}  // namespace rangebrep::testing
