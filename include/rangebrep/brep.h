@@ -70,6 +70,12 @@ struct BRep {
 // right. Outward (towards the sensor) orientation.
 PolygonMesh BRepToMesh(const BRep& brep);
 
+// ASCII PLY of BRepToMesh with per-face properties (plane nx ny nz d,
+// region, pixels) and an edge element (vertex1, vertex2, kind: 0 convex,
+// 1 concave, 2 jump, 3 border; face_left, face_right). Coordinates with 17
+// significant digits.
+std::string BRepToPly(const BRep& brep);
+
 // The JSON B-rep: vertices (xyz, exact, uv), faces (plane, region, pixels,
 // outer and hole loops as vertex and edge indices), edges (vertices, kind,
 // faces on each side).

@@ -44,6 +44,25 @@ struct JumpEdgeMap {
 JumpEdgeMap DetectJumpEdges(const PointGrid& grid,
                             const JumpEdgeOptions& options = {});
 
+// A surface that ends at missing data (background, shadow) ends at a jump
+// whose far side is unseen.
+struct DataBorderOptions {
+  // Missing pixels count as a gap when their 4-connected run has at least
+  // this many (dropped pixels and speckle are fewer).
+  int min_gap_pixels = 24;
+  void Check() const;  // throws std::invalid_argument
+};
+
+// 1 = a valid pixel with a 4-neighbour in a gap.
+std::vector<uint8_t> FindDataBorder(const PointGrid& grid,
+                                    const DataBorderOptions& options = {});
+
+// jumps with the data border's pixels (FindDataBorder) added as jump pixels
+// (direction across the border, towards the gap): what the Hough transform
+// reads.
+JumpEdgeMap WithDataBorder(const JumpEdgeMap& jumps, const PointGrid& grid,
+                           const std::vector<uint8_t>& border);
+
 // ---- Surface normals (thesis 3.2.3) --------------------------------------
 
 enum class NormalMethod {

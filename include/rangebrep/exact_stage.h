@@ -39,6 +39,10 @@ struct ExactStageInput {
   struct Line {
     Eigen::Vector3d line_uv = Eigen::Vector3d::Zero();
     int face_label = 0;
+    // Where its pixels start and end along it (equal: unknown); exact
+    // inputs leave them unknown.
+    Eigen::Vector2d start_uv = Eigen::Vector2d::Zero();
+    Eigen::Vector2d end_uv = Eigen::Vector2d::Zero();
   };
   std::vector<Line> jump_lines;
   void Check() const;  // throws std::invalid_argument naming what is wrong
@@ -52,6 +56,11 @@ struct ExactStageOptions {
   // A judged cell belongs to the face when at least this share of its
   // pixels carry the face's label, and no other label has more.
   double min_cell_share = 0.3;
+  // Where a roof line ends at the outline, each of its two faces has its
+  // own jump line there; when they cut the roof line within snap_px of each
+  // other (and near both lines' ends), both are turned about their other
+  // ends to pass through the midpoint, so the two faces share one vertex.
+  double snap_px = 2.0;
   void Check() const;  // throws std::invalid_argument naming the field
 };
 

@@ -26,6 +26,7 @@ struct SegmentationOptions {
   RoofEdgeOptions roofs;
   RegionOptions regions;
   AdjacencyOptions adjacency;
+  DataBorderOptions data_border;  // jump pixels for Hough where data ends
   HoughOptions hough;
   JumpLabelOptions jump_labels;
   void Check() const;
@@ -43,6 +44,7 @@ struct SegmentationTimings {
 struct SegmentationResult {
   std::vector<uint8_t> speckle;  // 1 = a depth that fit no neighbour
   JumpEdgeMap jumps;
+  std::vector<uint8_t> data_border;  // 1 = valid pixel beside missing data
   std::vector<SurfaceScale> scales;  // coarse to fine
   Segmentation segmentation;
   std::vector<RegionAdjacency> adjacency;

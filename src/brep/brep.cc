@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 namespace rangebrep {
@@ -106,6 +107,44 @@ PolygonMesh BRepToMesh(const BRep& brep) {
                                             : Keyhole(brep, face));
   }
   return mesh;
+}
+
+std::string BRepToPly(const BRep& brep) {
+  const PolygonMesh mesh = BRepToMesh(brep);
+  std::string out =
+      "ply\nformat ascii 1.0\ncomment rangebrep B-rep, camera frame\n"
+      "element vertex " +
+      std::to_string(mesh.vertices.size()) +
+      "\nproperty double x\nproperty double y\nproperty double z\n"
+      "element face " +
+      std::to_string(mesh.faces.size()) +
+      "\nproperty list int int vertex_indices\nproperty double nx\n"
+      "property double ny\nproperty double nz\nproperty double d\n"
+      "property int region\nproperty int pixels\nelement edge " +
+      std::to_string(brep.edges.size()) +
+      "\nproperty int vertex1\nproperty int vertex2\nproperty uchar kind\n"
+      "property int face_left\nproperty int face_right\nend_header\n";
+  char buffer[128];
+  for (const Eigen::Vector3d& p : mesh.vertices) {
+    std::snprintf(buffer, sizeof buffer, "%.17g %.17g %.17g\n", p.x(), p.y(),
+                  p.z());
+    out += buffer;
+  }
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    out += std::to_string(mesh.faces[f].size());
+    for (int v : mesh.faces[f]) out += " " + std::to_string(v);
+    const BRepFace& face = brep.faces[f];
+    std::snprintf(buffer, sizeof buffer, " %.17g %.17g %.17g %.17g %d %d\n",
+                  face.normal_cam.x(), face.normal_cam.y(), face.normal_cam.z(),
+                  face.d, face.region_label, face.pixel_count);
+    out += buffer;
+  }
+  for (const BRepEdge& e : brep.edges) {
+    std::snprintf(buffer, sizeof buffer, "%d %d %d %d %d\n", e.v0, e.v1,
+                  static_cast<int>(e.kind), e.face_left, e.face_right);
+    out += buffer;
+  }
+  return out;
 }
 
 std::string BRepToJson(const BRep& brep, int indent) {

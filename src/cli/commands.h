@@ -13,6 +13,7 @@ void RegisterSynth(CLI::App& app);  // synth_command.cc
 void RegisterEval(CLI::App& app);   // eval_command.cc
 void RegisterSegment(CLI::App& app);  // segment_command.cc
 void RegisterSegcomp(CLI::App& app);  // segcomp_command.cc
+void RegisterReconstruct(CLI::App& app);  // reconstruct_command.cc
 
 }  // namespace rangebrep::cli
 

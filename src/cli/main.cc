@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   rangebrep::cli::RegisterInfo(app);
   rangebrep::cli::RegisterSynth(app);
   rangebrep::cli::RegisterEval(app);
+  rangebrep::cli::RegisterReconstruct(app);
   rangebrep::cli::RegisterSegment(app);
   rangebrep::cli::RegisterSegcomp(app);
   try {

@@ -38,7 +38,8 @@ void ExactStageInput::Check() const {
     }
   }
   for (const Line& line : jump_lines) {
-    if (!line.line_uv.allFinite() ||
+    if (!line.line_uv.allFinite() || !line.start_uv.allFinite() ||
+        !line.end_uv.allFinite() ||
         (line.line_uv.x() == 0 && line.line_uv.y() == 0)) {
       throw std::invalid_argument("exact stage: a jump line is not a line");
     }
@@ -51,6 +52,9 @@ void ExactStageOptions::Check() const {
   }
   if (!(min_cell_share >= 0 && min_cell_share <= 1)) {
     throw std::invalid_argument("exact stage: min_cell_share not in [0, 1]");
+  }
+  if (!(snap_px >= 0 && snap_px <= 100)) {
+    throw std::invalid_argument("exact stage: snap_px not in [0, 100]");
   }
 }
 
@@ -281,7 +285,8 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
   for (const ExactStageInput::Face& face : input.faces) {
     planes.push_back(MakeExactPlane(face, camera));
   }
-  const CandidateLines lines = MakeCandidateLines(input, planes, camera);
+  CandidateLines lines = MakeCandidateLines(input, planes, camera);
+  SnapJumpLines(input, options, &lines);
   Assembler assembler(input, camera, planes, lines);
   ExactStageResult result;
   for (size_t f = 0; f < input.faces.size(); ++f) {

@@ -79,6 +79,14 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
                                   const std::vector<ExactPlane>& planes,
                                   const ExactCamera& camera);
 
+// Where a roof line ends at the outline, the jump lines of its two faces
+// that cut it within options.snap_px of each other (near their ends) are
+// turned about their far ends to pass through the midpoint of the two cuts,
+// so the roof line and both jump lines meet in one exact point (the snap of
+// DESIGN.md "unification", for the jump lines' viewing planes).
+void SnapJumpLines(const ExactStageInput& input,
+                   const ExactStageOptions& options, CandidateLines* lines);
+
 // One kept component of a face's arrangement: loops as image points, CCW
 // seen from the sensor for the outer one, CW for holes; line[k] is the
 // candidate line the edge from point k to point k + 1 lies on.

@@ -22,7 +22,21 @@ ExactStageInput MakeExactStageInput(const PointGrid& grid,
   }
   input.adjacency = segmentation.adjacency;
   for (const JumpLine& line : segmentation.jump_lines) {
-    input.jump_lines.push_back({line.line_uv, line.face_label});
+    ExactStageInput::Line out{line.line_uv, line.face_label, line.start_uv,
+                              line.end_uv};
+    // A line fitted to the last valid pixels before missing data runs
+    // through their centres; the surface ends half a pixel further, between
+    // them and the first missing pixel (on the line's far side, a*u + b*v +
+    // c > 0, with a^2 + b^2 = 1).
+    int at_border = 0;
+    for (int pixel : line.pixels) at_border += segmentation.data_border[pixel];
+    if (2 * at_border > static_cast<int>(line.pixels.size())) {
+      out.line_uv.z() -= 0.5;
+      const Eigen::Vector2d shift = 0.5 * line.line_uv.head<2>();
+      out.start_uv += shift;
+      out.end_uv += shift;
+    }
+    input.jump_lines.push_back(out);
   }
   return input;
 }

@@ -42,6 +42,7 @@ void SegmentationOptions::Check() const {
   roofs.Check();
   regions.Check();
   adjacency.Check();
+  data_border.Check();
   hough.Check();
   jump_labels.Check();
 }
@@ -75,7 +76,9 @@ SegmentationResult SegmentPointGrid(const PointGrid& input_grid,
   r.timings.regions_ms = clock.LapMs();
   r.adjacency = FindAdjacency(grid, r.jumps, r.segmentation, options.adjacency);
   r.timings.adjacency_ms = clock.LapMs();
-  r.jump_lines_all = DetectJumpLines(r.jumps, options.hough);
+  r.data_border = FindDataBorder(grid, options.data_border);
+  r.jump_lines_all = DetectJumpLines(
+      WithDataBorder(r.jumps, grid, r.data_border), options.hough);
   r.timings.hough_ms = clock.LapMs();
   r.jump_lines = LabelJumpLines(grid, r.segmentation, r.jump_lines_all,
                                 options.jump_labels);

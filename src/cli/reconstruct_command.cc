@@ -1,0 +1,128 @@
+// rangebrep reconstruct INPUT -o OUT.off|OUT.ply [--json OUT.json]
+// [--labels OUT.png] [--debug DIR]: the B-rep of the visible faces of a
+// range image (the main job, thesis chapter 3).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "rangebrep/brep.h"
+#include "rangebrep/debug_images.h"
+#include "rangebrep/errors.h"
+#include "rangebrep/io.h"
+#include "rangebrep/mesh.h"
+#include "rangebrep/point_grid.h"
+#include "rangebrep/reconstruction.h"
+
+namespace rangebrep::cli {
+namespace {
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void CheckFolder(const std::string& path) {
+  if (path.empty()) return;
+  const std::filesystem::path folder =
+      std::filesystem::absolute(path).parent_path();
+  if (!std::filesystem::is_directory(folder)) {
+    throw InputError(path, "its folder does not exist");
+  }
+}
+
+}  // namespace
+
+void RegisterReconstruct(CLI::App& app) {
+  struct Args {
+    std::string input;
+    DepthInputOptions read;
+    std::string output;
+    std::string json;
+    std::string labels;
+    std::string debug;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "reconstruct", "The exact B-rep of the visible faces of a range image");
+  sub->add_option("INPUT", args->input,
+                  "NAME.depth.png|.pgm|.tif (camera beside it) or ABW .range")
+      ->required();
+  sub->add_option("--camera", args->read.camera_path, "camera JSON");
+  sub->add_option("--mask", args->read.mask_path, "region-of-interest mask");
+  sub->add_option("-o,--output", args->output,
+                  "the B-rep as a polygon mesh, .off or .ply (camera frame)");
+  sub->add_option("--json", args->json,
+                  "the B-rep as JSON: vertices (exact too), faces, edges");
+  sub->add_option("--labels", args->labels,
+                  "region labels, 16-bit PNG (0 = unlabelled)");
+  sub->add_option("--debug", args->debug,
+                  "write a PNG of every intermediate map into this folder");
+  sub->callback([args] {
+    args->read.Check();
+    if (args->output.empty() && args->json.empty()) {
+      throw std::invalid_argument(
+          "reconstruct: give -o OUT.off|.ply or --json");
+    }
+    if (!args->output.empty() && !EndsWith(args->output, ".off") &&
+        !EndsWith(args->output, ".ply")) {
+      throw std::invalid_argument("reconstruct: -o must end in .off or .ply");
+    }
+    for (const std::string* path :
+         {&args->output, &args->json, &args->labels}) {
+      CheckFolder(*path);
+    }
+    const DepthInput input = ReadDepthInput(args->input, args->read);
+    const PointGrid grid = MakePointGrid(input.image, input.camera);
+    if (grid.CountValid() == 0) {
+      throw InputError(input.depth_path,
+                       "no usable pixel (every depth is missing, masked out "
+                       "or not in front of the camera)");
+    }
+    const ReconstructionResult result = Reconstruct(grid);
+    const BRep& brep = result.exact.brep;
+    if (brep.faces.empty()) {
+      throw Failure(input.depth_path + ": no planar face found");
+    }
+    const Segmentation& seg = result.segmentation.segmentation;
+    // Each file is written whole (temporary file, rename); if a later one
+    // fails, the earlier ones are removed again.
+    std::vector<std::string> written;
+    try {
+      if (!args->output.empty()) {
+        WriteFileAtomic(args->output, EndsWith(args->output, ".ply")
+                                          ? BRepToPly(brep)
+                                          : MeshToOffText(BRepToMesh(brep)));
+        written.push_back(args->output);
+      }
+      if (!args->json.empty()) {
+        WriteFileAtomic(args->json, BRepToJson(brep));
+        written.push_back(args->json);
+      }
+      if (!args->labels.empty()) {
+        std::vector<uint16_t> pixels(seg.labels.begin(), seg.labels.end());
+        WritePng16(args->labels, seg.width, seg.height, pixels);
+        written.push_back(args->labels);
+      }
+      if (!args->debug.empty()) {
+        WriteSegmentationDebug(args->debug, grid, result.segmentation);
+      }
+    } catch (...) {
+      for (const std::string& path : written) {
+        std::error_code ec;
+        std::filesystem::remove(path, ec);
+      }
+      throw;
+    }
+    std::printf(
+        "%s: %zu faces, %zu edges, %zu vertices; segmentation %.1f ms, exact "
+        "stage %.1f ms\n",
+        input.depth_path.c_str(), brep.faces.size(), brep.edges.size(),
+        brep.vertices.size(), result.segmentation.timings.TotalMs(),
+        result.exact.milliseconds);
+  });
+}
+
+}  // namespace rangebrep::cli
