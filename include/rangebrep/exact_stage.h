@@ -56,6 +56,14 @@ struct ExactStageOptions {
   // A judged cell belongs to the face when at least this share of its
   // pixels carry the face's label, and no other label has more.
   double min_cell_share = 0.3;
+  // "Compare" (thesis 3.2.7): the roof line of two adjacent regions is a
+  // candidate only if at least min_roof_support of their border samples
+  // (midpoints between a pixel of one and the next of the other along rows
+  // and columns, at most border_gap_px unlabelled pixels apart) lie within
+  // roof_support_px of it.
+  int border_gap_px = 4;
+  double roof_support_px = 3.0;
+  double min_roof_support = 0.3;
   // Where a roof line ends at the outline, each of its two faces has its
   // own jump line there; when they cut the roof line within snap_px of each
   // other (and near both lines' ends), both are turned about their other

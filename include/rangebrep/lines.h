@@ -107,14 +107,21 @@ struct JumpLabelOptions {
   // A line bounds the face that is on the near side at most samples when at
   // least this share of all its samples support that face.
   double min_support = 0.6;
+  // A line no face reaches min_support on is split into the runs of
+  // consecutive samples that support one face, those of at least this many
+  // samples each bounding that face (one image line along the outline of
+  // several faces).
+  int min_run_samples = 5;
   void Check() const;  // throws std::invalid_argument naming the field
 };
 
 // Assigns each line to the one face it bounds (the nearer surface at the
 // jump, whose points fit the line's near side best); lines that fit no face
 // are dropped as noise (thesis figure 3.11), and so are false jumps whose two
-// sides are the same plane. Returns the kept lines, in input order, with
-// face_label and face_support set. Throws std::invalid_argument if the grid
+// sides are the same plane. A line along several faces' outlines is split
+// into one piece per face (JumpLabelOptions::min_run_samples). Returns the
+// kept lines and pieces, in input order, with face_label and face_support
+// set. Throws std::invalid_argument if the grid
 // and segmentation sizes differ.
 std::vector<JumpLine> LabelJumpLines(const PointGrid& grid,
                                      const Segmentation& segmentation,

@@ -53,6 +53,15 @@ void ExactStageOptions::Check() const {
   if (!(min_cell_share >= 0 && min_cell_share <= 1)) {
     throw std::invalid_argument("exact stage: min_cell_share not in [0, 1]");
   }
+  if (border_gap_px < 0 || border_gap_px > 100) {
+    throw std::invalid_argument("exact stage: border_gap_px not in [0, 100]");
+  }
+  if (!(roof_support_px > 0 && roof_support_px <= 100)) {
+    throw std::invalid_argument("exact stage: roof_support_px not in (0, 100]");
+  }
+  if (!(min_roof_support >= 0 && min_roof_support <= 1)) {
+    throw std::invalid_argument("exact stage: min_roof_support not in [0, 1]");
+  }
   if (!(snap_px >= 0 && snap_px <= 100)) {
     throw std::invalid_argument("exact stage: snap_px not in [0, 100]");
   }
@@ -285,7 +294,7 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
   for (const ExactStageInput::Face& face : input.faces) {
     planes.push_back(MakeExactPlane(face, camera));
   }
-  CandidateLines lines = MakeCandidateLines(input, planes, camera);
+  CandidateLines lines = MakeCandidateLines(input, planes, camera, options);
   SnapJumpLines(input, options, &lines);
   Assembler assembler(input, camera, planes, lines);
   ExactStageResult result;

@@ -77,7 +77,8 @@ struct CandidateLines {
 // border.
 CandidateLines MakeCandidateLines(const ExactStageInput& input,
                                   const std::vector<ExactPlane>& planes,
-                                  const ExactCamera& camera);
+                                  const ExactCamera& camera,
+                                  const ExactStageOptions& options);
 
 // Where a roof line ends at the outline, the jump lines of its two faces
 // that cut it within options.snap_px of each other (near their ends) are

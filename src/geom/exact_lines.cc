@@ -4,6 +4,7 @@
 #include <mpfr.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -77,6 +78,55 @@ ExactPlane MakeExactPlane(const ExactStageInput::Face& face,
 
 namespace {
 
+using BorderSamples = std::map<std::pair<int, int>, std::vector<Eigen::Vector2d>>;
+
+// Where two regions meet: the midpoint of every row and column step from a
+// pixel of one to the next labelled pixel, when that is another region's,
+// at most max_gap pixels on.
+BorderSamples FindBorderSamples(const ExactStageInput& input, int max_gap) {
+  BorderSamples out;
+  const int w = input.width, h = input.height;
+  auto scan = [&](int count, int length, auto at) {
+    for (int line = 0; line < count; ++line) {
+      int last_label = 0, last_pos = -1;
+      for (int pos = 0; pos < length; ++pos) {
+        const auto [index, uv] = at(line, pos);
+        const int label = input.labels[index];
+        if (label == 0) continue;
+        if (last_label != 0 && label != last_label &&
+            pos - last_pos <= max_gap + 1) {
+          const Eigen::Vector2d mid = 0.5 * (uv + at(line, last_pos).second);
+          out[std::minmax(label, last_label)].push_back(mid);
+        }
+        last_label = label;
+        last_pos = pos;
+      }
+    }
+  };
+  scan(h, w, [&](int v, int u) {
+    return std::make_pair(v * w + u, Eigen::Vector2d(u, v));
+  });
+  scan(w, h, [&](int u, int v) {
+    return std::make_pair(v * w + u, Eigen::Vector2d(u, v));
+  });
+  return out;
+}
+
+// Thesis 3.2.7 "compare": a roof line is kept where the two regions'
+// border runs along it, which a line of two nearly parallel planes, or of
+// regions that meet at a jump, does not.
+bool BorderFollows(const Line2& line, const std::vector<Eigen::Vector2d>& border,
+                   const ExactStageOptions& options) {
+  const double a = CGAL::to_double(line.a()), b = CGAL::to_double(line.b());
+  const double c = CGAL::to_double(line.c());
+  const double norm = std::hypot(a, b);
+  int near = 0;
+  for (const Eigen::Vector2d& p : border) {
+    near += std::abs(a * p.x() + b * p.y() + c) <= options.roof_support_px * norm;
+  }
+  return near > 0 && near >= options.min_roof_support * border.size();
+}
+
 void AddUnique(const std::vector<CandidateLine>& lines, int id,
                std::vector<int>* face_lines) {
   const Line2& line = lines[id].line;
@@ -91,7 +141,9 @@ void AddUnique(const std::vector<CandidateLine>& lines, int id,
 
 CandidateLines MakeCandidateLines(const ExactStageInput& input,
                                   const std::vector<ExactPlane>& planes,
-                                  const ExactCamera& camera) {
+                                  const ExactCamera& camera,
+                                  const ExactStageOptions& options) {
+  const BorderSamples border = FindBorderSamples(input, options.border_gap_px);
   const int faces = static_cast<int>(input.faces.size());
   CandidateLines out;
   out.per_face.resize(faces);
@@ -121,6 +173,11 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
     if (adjacency.kind == BorderKind::kJump) continue;
     Line2 line;
     if (!camera.RoofLine(planes[a->second], planes[b->second], &line)) continue;
+    const auto samples = border.find({adjacency.label_a, adjacency.label_b});
+    if (samples == border.end() ||
+        !BorderFollows(line, samples->second, options)) {
+      continue;
+    }
     const int id = static_cast<int>(out.lines.size());
     out.lines.push_back({line, LineKind::kRoof, a->second, b->second});
     AddUnique(out.lines, id, &out.per_face[a->second]);

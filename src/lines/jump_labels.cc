@@ -71,12 +71,13 @@ bool OnPlane(const PointGrid& grid, const Region& region,
   return std::abs(region.plane.SignedDistance(point)) <= tolerance;
 }
 
-// Labels one line; false if it bounds no face.
-bool Label(const PointGrid& grid, const Segmentation& segmentation,
+// Labels one line: appends it to out with its face, or the pieces of it
+// that bound one face each, or nothing if it bounds no face.
+void Label(const PointGrid& grid, const Segmentation& segmentation,
            const JumpLabelOptions& options, std::vector<Sample>* samples,
-           JumpLine* line) {
+           JumpLine* line, std::vector<JumpLine>* out) {
   Eigen::Vector2d normal(line->line_uv.x(), line->line_uv.y());
-  if (!(normal.norm() > 0.0)) return false;
+  if (!(normal.norm() > 0.0)) return;
   normal.normalize();
   const Eigen::Vector2d span = line->end_uv - line->start_uv;
   const double length = span.norm();
@@ -97,6 +98,19 @@ bool Label(const PointGrid& grid, const Segmentation& segmentation,
     sample.far = plus;
     samples->push_back(sample);
   }
+  // Which face each sample supports (0: none): near side on that face's
+  // plane, far side not on it (both sides on one plane: no depth jump).
+  std::vector<int> supports(samples->size(), 0);
+  for (size_t k = 0; k < samples->size(); ++k) {
+    const Sample& s = (*samples)[k];
+    if (!s.near.valid || s.near.label == 0) continue;
+    const Region* region = FindRegion(segmentation, s.near.label);
+    if (region == nullptr || !OnPlane(grid, *region, s.near.point, options)) {
+      continue;
+    }
+    if (s.far.valid && OnPlane(grid, *region, s.far.point, options)) continue;
+    supports[k] = s.near.label;
+  }
   // The face on the near side at most samples.
   std::vector<std::pair<int, int>> counts;  // (label, samples)
   for (const Sample& s : *samples) {
@@ -110,25 +124,49 @@ bool Label(const PointGrid& grid, const Segmentation& segmentation,
       ++it->second;
     }
   }
-  if (counts.empty()) return false;
+  if (counts.empty()) return;
   std::sort(counts.begin(), counts.end(), [](const auto& x, const auto& y) {
     return x.second != y.second ? x.second > y.second : x.first < y.first;
   });
   const int label = counts.front().first;
-  const Region* region = FindRegion(segmentation, label);
-  if (region == nullptr) return false;
-  int support = 0;
-  for (const Sample& s : *samples) {
-    if (!s.near.valid || s.near.label != label) continue;
-    if (!OnPlane(grid, *region, s.near.point, options)) continue;
-    // Both sides on one plane: no depth jump here.
-    if (s.far.valid && OnPlane(grid, *region, s.far.point, options)) continue;
-    ++support;
+  const int support = static_cast<int>(
+      std::count(supports.begin(), supports.end(), label));
+  if (support >= options.min_support * n) {
+    line->face_support = static_cast<double>(support) / n;
+    line->face_label = label;
+    out->push_back(std::move(*line));
+    return;
   }
-  line->face_support = static_cast<double>(support) / n;
-  if (line->face_support < options.min_support) return false;
-  line->face_label = label;
-  return true;
+  // One image line along the outline of several faces (collinear edges, as
+  // an orthographic view of a block gives): each run of samples that
+  // support one face bounds that face alone, over the run's extent.
+  const int min_run = std::max(2, options.min_run_samples);
+  for (int k0 = 0; k0 < n;) {
+    if (supports[k0] == 0) {
+      ++k0;
+      continue;
+    }
+    int k1 = k0;
+    while (k1 + 1 < n && supports[k1 + 1] == supports[k0]) ++k1;
+    if (k1 - k0 + 1 >= min_run) {
+      JumpLine piece = *line;
+      piece.start_uv = line->start_uv + (static_cast<double>(k0) / n) * span;
+      piece.end_uv = line->start_uv + (static_cast<double>(k1 + 1) / n) * span;
+      piece.pixels.clear();
+      const Eigen::Vector2d along = span / length;
+      const double t0 = (piece.start_uv - line->start_uv).dot(along);
+      const double t1 = (piece.end_uv - line->start_uv).dot(along);
+      for (int pixel : line->pixels) {
+        const Eigen::Vector2d uv(pixel % grid.width, pixel / grid.width);
+        const double t = (uv - line->start_uv).dot(along);
+        if (t >= t0 - 0.5 && t <= t1 + 0.5) piece.pixels.push_back(pixel);
+      }
+      piece.face_label = supports[k0];
+      piece.face_support = 1.0;
+      out->push_back(std::move(piece));
+    }
+    k0 = k1 + 1;
+  }
 }
 
 }  // namespace
@@ -146,6 +184,7 @@ void JumpLabelOptions::Check() const {
           "fit_footprints", "must be >= 0");
   Require(std::isfinite(min_support) && min_support > 0.0 && min_support <= 1.0,
           "min_support", "must be in (0, 1]");
+  Require(min_run_samples >= 2, "min_run_samples", "must be >= 2");
 }
 
 std::vector<JumpLine> LabelJumpLines(const PointGrid& grid,
@@ -173,9 +212,7 @@ std::vector<JumpLine> LabelJumpLines(const PointGrid& grid,
   for (JumpLine& line : lines) {
     line.face_label = 0;
     line.face_support = 0.0;
-    if (Label(grid, segmentation, options, &samples, &line)) {
-      kept.push_back(std::move(line));
-    }
+    Label(grid, segmentation, options, &samples, &line, &kept);
   }
   return kept;
 }
