@@ -18,15 +18,15 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j$(JOBS)
 
-# The main job on the bundled demo scene. Until the reconstruction lands it
-# renders the demo scene, describes it, segments it and scores the regions.
+# The main job on the bundled demo scene: render it, reconstruct its exact
+# B-rep (OFF, PLY, JSON), and score the mesh against the ground truth.
 run: build
 	@mkdir -p $(OUT)
 	$(CLI) synth data/demo.scene.json -o $(OUT)/demo
-	$(CLI) info $(OUT)/demo.depth.png
-	$(CLI) segment $(OUT)/demo.depth.png --labels $(OUT)/demo.regions.png --debug $(OUT)/demo.debug
-	$(CLI) eval $(OUT)/demo.regions.png $(OUT)/demo > $(OUT)/demo.eval.json
-	@python3 -c "import json; h = json.load(open('$(OUT)/demo.eval.json'))['hoover']; print('regions scored (Hoover et al., tolerance 0.8): %d of %d true faces correct, %d over, %d under, %d missed, %d noise; mean angle %.2f deg' % (h['correct'], h['gt_regions'], h['over'], h['under'], h['missed'], h['noise'], h['angle_mean_deg'] or 0))" 2>/dev/null || echo "scores: $(OUT)/demo.eval.json"
+	$(CLI) reconstruct $(OUT)/demo.depth.png -o $(OUT)/demo.off --json $(OUT)/demo.json --labels $(OUT)/demo.regions.png --debug $(OUT)/demo.debug
+	$(CLI) reconstruct $(OUT)/demo.depth.png -o $(OUT)/demo.ply
+	$(CLI) eval $(OUT)/demo.off $(OUT)/demo > $(OUT)/demo.eval.json
+	@python3 -c "import json; r = json.load(open('$(OUT)/demo.eval.json')); h = r['hoover']; print('B-rep scored (rendered back, Hoover et al., tolerance 0.8): %d of %d true faces correct, %d over, %d under, %d missed, %d noise; mean angle %.2f deg; corners %d of %d within 3 px, mean error %.2f px' % (h['correct'], h['gt_regions'], h['over'], h['under'], h['missed'], h['noise'], h['angle_mean_deg'] or 0, r['corners_found'], r['gt_corners'], r['corner_err_mean_px'] or 0))" 2>/dev/null || echo "scores: $(OUT)/demo.eval.json"
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)

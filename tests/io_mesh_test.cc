@@ -13,9 +13,9 @@
 namespace rangebrep {
 namespace {
 
-using ::rangebrep::testing::ReadText;
 using ::rangebrep::testing::ErrorOf;
 using ::rangebrep::testing::Has;
+using ::rangebrep::testing::ReadText;
 using ::rangebrep::testing::TempDir;
 using ::rangebrep::testing::WriteText;
 

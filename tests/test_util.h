@@ -63,13 +63,13 @@ inline std::string DataDir() {
 
 // Use as: RANGEBREP_REQUIRE_SHARED(dir, "abw"); skips the test, saying so,
 // when ../shared/<sub> is missing.
-#define RANGEBREP_REQUIRE_SHARED(var, sub)                                  \
-  std::string var = ::rangebrep::testing::SharedDir();                      \
-  if (var.empty() || !std::filesystem::exists(var + "/" + sub)) {           \
-    GTEST_SKIP() << "../shared/" << sub                                     \
-                 << " is absent: this test needs the shared data set";      \
-  }                                                                         \
-  var += "/";                                                               \
+#define RANGEBREP_REQUIRE_SHARED(var, sub)                             \
+  std::string var = ::rangebrep::testing::SharedDir();                 \
+  if (var.empty() || !std::filesystem::exists(var + "/" + sub)) {      \
+    GTEST_SKIP() << "../shared/" << sub                                \
+                 << " is absent: this test needs the shared data set"; \
+  }                                                                    \
+  var += "/";                                                          \
   var += sub
 
 // The message of the InputError that f() throws, or "" if it throws none.
@@ -94,7 +94,7 @@ inline ::testing::AssertionResult Has(const std::string& text,
 }
 
 struct CommandResult {
-  int status = -1;  // exit status, or -1 if it did not exit normally
+  int status = -1;     // exit status, or -1 if it did not exit normally
   std::string output;  // stdout and stderr together
 };
 

@@ -129,8 +129,8 @@ void Label(const PointGrid& grid, const Segmentation& segmentation,
     return x.second != y.second ? x.second > y.second : x.first < y.first;
   });
   const int label = counts.front().first;
-  const int support = static_cast<int>(
-      std::count(supports.begin(), supports.end(), label));
+  const int support =
+      static_cast<int>(std::count(supports.begin(), supports.end(), label));
   if (support >= options.min_support * n) {
     line->face_support = static_cast<double>(support) / n;
     line->face_label = label;

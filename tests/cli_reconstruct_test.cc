@@ -1,0 +1,107 @@
+// rangebrep reconstruct from the command line: the main job's outputs, read
+// back, and its refusals.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+
+#include "rangebrep/eval.h"
+#include "rangebrep/io.h"
+#include "rangebrep/mesh.h"
+#include "test_util.h"
+
+namespace rangebrep {
+namespace {
+
+using ::rangebrep::testing::DataDir;
+using ::rangebrep::testing::ReadText;
+using ::rangebrep::testing::RunCli;
+using ::rangebrep::testing::TempDir;
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+std::string SynthBox(const TempDir& dir) {
+  const std::string prefix = dir / "box";
+  EXPECT_EQ(RunCli("synth " + Quote(DataDir() + "/box_noisy.scene.json") +
+                   " -o " + Quote(prefix))
+                .status,
+            0);
+  return prefix;
+}
+
+TEST(ReconstructCli, WritesOffPlyJsonAndLabels) {
+  TempDir dir;
+  const std::string prefix = SynthBox(dir);
+  auto result =
+      RunCli("reconstruct " + Quote(prefix + ".depth.png") + " -o " +
+             Quote(dir / "box.off") + " --json " + Quote(dir / "box.json") +
+             " --labels " + Quote(dir / "labels.png"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_TRUE(std::regex_search(
+      result.output, std::regex(R"(: 3 faces, 9 edges, 7 vertices;)")))
+      << result.output;
+  // The mesh, read back and scored: the box's three faces and seven
+  // corners.
+  const EvalReport report =
+      EvaluateMesh(ReadMesh(dir / "box.off"), LoadEvalScene(prefix));
+  EXPECT_EQ(report.hoover.correct, 3);
+  EXPECT_EQ(report.corners_found, 7);
+  ASSERT_TRUE(report.mesh.has_value());
+  EXPECT_EQ(report.mesh->boundary_edges, 6);  // the outline
+  EXPECT_EQ(report.mesh->edges, 9);
+  // The JSON B-rep: every edge typed, the three roof edges convex with a
+  // face on each side, exact coordinates beside the rounded ones.
+  const auto brep = nlohmann::json::parse(ReadText(dir / "box.json"));
+  EXPECT_EQ(brep["frame"], "camera");
+  ASSERT_EQ(brep["vertices"].size(), 7u);
+  EXPECT_EQ(brep["vertices"][0]["exact"].size(), 3u);
+  int convex = 0, jump = 0;
+  for (const auto& edge : brep["edges"]) {
+    if (edge["kind"] == "convex") {
+      ++convex;
+      EXPECT_GE(edge["face_right"].get<int>(), 0);
+    }
+    jump += edge["kind"] == "jump";
+  }
+  EXPECT_EQ(convex, 3);
+  EXPECT_EQ(jump, 6);
+  EXPECT_TRUE(std::filesystem::exists(dir / "labels.png"));
+
+  // PLY: the same mesh, with face and edge elements.
+  result = RunCli("reconstruct " + Quote(prefix + ".depth.png") + " -o " +
+                  Quote(dir / "box.ply"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  const PolygonMesh ply = ReadMesh(dir / "box.ply");
+  EXPECT_EQ(ply.faces.size(), 3u);
+  EXPECT_EQ(ply.vertices.size(), 7u);
+  const std::string text = ReadText(dir / "box.ply");
+  EXPECT_NE(text.find("element edge 9"), std::string::npos);
+  EXPECT_NE(text.find("property int region"), std::string::npos);
+}
+
+TEST(ReconstructCli, BadInputExitsTwoAndWritesNothing) {
+  TempDir dir;
+  auto result = RunCli("reconstruct " + Quote(dir / "missing.depth.png") +
+                       " -o " + Quote(dir / "out.off"));
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.output.find("missing.depth.png"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.off"));
+  const std::string prefix = SynthBox(dir);
+  result = RunCli("reconstruct " + Quote(prefix + ".depth.png") + " -o " +
+                  Quote(dir / "out.stl"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  result = RunCli("reconstruct " + Quote(prefix + ".depth.png"));
+  EXPECT_EQ(result.status, 2) << result.output;  // no output asked for
+  // The JSON cannot be written: no mesh may be left either.
+  result = RunCli("reconstruct " + Quote(prefix + ".depth.png") + " -o " +
+                  Quote(dir / "out.off") + " --json " +
+                  Quote(dir / "no/such/b.json"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("b.json"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.off"));
+}
+
+}  // namespace
+}  // namespace rangebrep
