@@ -158,16 +158,28 @@ TEST_F(SquareScene, ShiftedMeshMissesTheFaceAndItsCorners) {
   EXPECT_NEAR(r.depth_err_median_px.value(), 0.0, 1e-9);
 }
 
-TEST_F(SquareScene, SplitFaceIsOverSegmented) {
-  // The square as two 3x6 halves (columns 2..4 and 5..7): over-segmented.
+TEST_F(SquareScene, CreasedFaceIsOverSegmented) {
+  // The square as two 3x6 halves (columns 2..4 and 5..7) meeting at a
+  // slight crease: two faces, over-segmented.
   const EvalReport r = EvalOff(
-      "OFF\n6 2 0\n-3 -3 100\n-3 3 100\n0 3 100\n0 -3 100\n3 3 100\n"
-      "3 -3 100\n4 0 1 2 3\n4 3 2 4 5\n");
+      "OFF\n6 2 0\n-3 -3 100\n-3 3 100\n0 3 100\n0 -3 100\n3 3 100.3\n"
+      "3 -3 100.3\n4 0 1 2 3\n4 3 2 4 5\n");
   EXPECT_EQ(r.hoover.correct, 0);
   EXPECT_EQ(r.hoover.over, 1);
   EXPECT_DOUBLE_EQ(r.coverage.value(), 1.0);
   EXPECT_EQ(r.mesh->edges, 7);
   EXPECT_EQ(r.mesh->misoriented_edges, 0);
+}
+
+TEST_F(SquareScene, CoplanarPiecesAreOneFace) {
+  // The same halves in one plane: one face written as two polygons (as a
+  // face with holes is), scored as one.
+  const EvalReport r = EvalOff(
+      "OFF\n6 2 0\n-3 -3 100\n-3 3 100\n0 3 100\n0 -3 100\n3 3 100\n"
+      "3 -3 100\n4 0 1 2 3\n4 3 2 4 5\n");
+  EXPECT_EQ(r.hoover.correct, 1);
+  EXPECT_EQ(r.hoover.over, 0);
+  EXPECT_EQ(r.hoover.machine_regions, 1);
 }
 
 TEST_F(SquareScene, LabelImageResultIsScoredWithFittedPlanes) {

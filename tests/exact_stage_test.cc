@@ -57,6 +57,9 @@ int CountKind(const BRep& brep, EdgeKind kind) {
 // rendered back into the image seeing the true face at almost every pixel.
 void ExpectValid(const ExactScene& scene, const ExactStageResult& result) {
   const BRep& brep = result.brep;
+  std::vector<int> face_of_polygon;
+  const PolygonMesh mesh = BRepToMesh(brep, &face_of_polygon);
+  EXPECT_EQ(CheckBRepMesh(brep, mesh, face_of_polygon), "");
   const ExactStageInput& in = scene.input;
   std::map<int, const ExactStageInput::Face*> face_of;
   for (const auto& f : in.faces) face_of[f.label] = &f;
@@ -239,6 +242,12 @@ TEST(ExactStage, ThroughHoleGivesAFaceWithAHole) {
     EXPECT_EQ(face.holes[0].vertices.size(), 4u);
   }
   EXPECT_EQ(with_hole, 1);
+  // Written as simple convex polygons, cut along edges between the face's
+  // own vertices; a valid Surface_mesh.
+  std::vector<int> face_of;
+  const PolygonMesh mesh = BRepToMesh(brep, &face_of);
+  EXPECT_GT(mesh.faces.size(), brep.faces.size());
+  EXPECT_EQ(CheckBRepMesh(brep, mesh, face_of), "");
   EXPECT_EQ(brep.vertices.size(), 12u);
   EXPECT_EQ(CountKind(brep, EdgeKind::kConvexRoof), 4);   // the hole's rim
   EXPECT_EQ(CountKind(brep, EdgeKind::kConcaveRoof), 4);  // its corners

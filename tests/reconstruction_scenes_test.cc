@@ -37,7 +37,10 @@ int Score(const std::string& prefix, Totals* totals) {
   const DepthInput input = ReadDepthInput(prefix + ".depth.png");
   const PointGrid grid = MakePointGrid(input.image, input.camera);
   const ReconstructionResult result = Reconstruct(grid);
-  const PolygonMesh mesh = BRepToMesh(result.exact.brep);
+  std::vector<int> face_of_polygon;
+  const PolygonMesh mesh = BRepToMesh(result.exact.brep, &face_of_polygon);
+  EXPECT_EQ(CheckBRepMesh(result.exact.brep, mesh, face_of_polygon), "")
+      << prefix;
   const EvalReport report = EvaluateMesh(mesh, LoadEvalScene(prefix));
   EXPECT_TRUE(report.mesh.has_value());
   if (report.mesh) {

@@ -65,15 +65,23 @@ struct BRep {
   std::vector<BRepEdge> edges;
 };
 
-// One polygon per loop-free face; a face with holes is cut into simple
-// polygons along bridge edges between its loops, so every OFF reader gets it
-// right. Outward (towards the sensor) orientation.
-PolygonMesh BRepToMesh(const BRep& brep);
+// One polygon per face without holes; a face with holes is cut into simple
+// convex polygons along edges between its own vertices, so every OFF reader
+// gets it right. Outward (towards the sensor) orientation. face_of_polygon,
+// if given, receives the B-rep face of each polygon.
+PolygonMesh BRepToMesh(const BRep& brep,
+                       std::vector<int>* face_of_polygon = nullptr);
 
-// ASCII PLY of BRepToMesh with per-face properties (plane nx ny nz d,
-// region, pixels) and an edge element (vertex1, vertex2, kind: 0 convex,
-// 1 concave, 2 jump, 3 border; face_left, face_right). Coordinates with 17
-// significant digits.
+// The mesh checked as a CGAL Surface_mesh: every polygon added (no
+// non-manifold or misoriented edge), valid, each polygon's vertices on its
+// face's plane (relative 1e-9). "" if it passes, else what is wrong.
+std::string CheckBRepMesh(const BRep& brep, const PolygonMesh& mesh,
+                          const std::vector<int>& face_of_polygon);
+
+// ASCII PLY of BRepToMesh with per-polygon properties (its face's plane nx
+// ny nz d, the face's index, region, pixels) and an edge element (vertex1,
+// vertex2, kind: 0 convex, 1 concave, 2 jump, 3 border; face_left, face_right).
+// Coordinates with 17 significant digits.
 std::string BRepToPly(const BRep& brep);
 
 // The JSON B-rep: vertices (xyz, exact, uv), faces (plane, region, pixels,

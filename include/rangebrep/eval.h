@@ -156,7 +156,9 @@ struct EvalReport {
   std::string scene_name;
   SceneKind scene_kind = SceneKind::kSynthetic;
   double tolerance = 0.8;
-  // Machine labels: a mesh's face f is label f + 1.
+  // Machine labels: each group of polygons that share edges and lie in one
+  // plane is one region, numbered from 1 in order of its first polygon (a
+  // mesh without coplanar neighbours: polygon f is label f + 1).
   HooverResult hoover;
   // Per correct pair (same order): angle between the result's and the true
   // normal in degrees; NaN if a plane could not be fitted (< 3 points).

@@ -1,2 +1,4 @@
-rangebrep_stage(brep SOURCES brep.cc DEPENDS rangebrep_io
+# The B-rep's writers (the mesh itself comes from geom/, which triangulates
+# faces with holes with CGAL).
+rangebrep_stage(brep SOURCES brep.cc DEPENDS rangebrep_io rangebrep_geom
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json)

@@ -11,73 +11,6 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-             const Eigen::Vector2d& c) {
-  const Eigen::Vector2d ab = b - a, ac = c - a;
-  return ab.x() * ac.y() - ab.y() * ac.x();
-}
-
-// Whether segments pq and rs cross at a point inside both (touching at a
-// shared end point does not count).
-bool ProperlyCross(const Eigen::Vector2d& p, const Eigen::Vector2d& q,
-                   const Eigen::Vector2d& r, const Eigen::Vector2d& s) {
-  const double d1 = Cross(p, q, r), d2 = Cross(p, q, s);
-  const double d3 = Cross(r, s, p), d4 = Cross(r, s, q);
-  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) &&
-         ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
-}
-
-// The outer loop with each hole joined to it by a bridge edge walked both
-// ways (a keyhole): the image points of the loops choose a bridge that
-// crosses no loop edge. Holes are taken rightmost first.
-std::vector<int> Keyhole(const BRep& brep, const BRepFace& face) {
-  std::vector<int> polygon = face.outer.vertices;
-  std::vector<const BRepLoop*> holes;
-  for (const BRepLoop& hole : face.holes) holes.push_back(&hole);
-  auto uv = [&](int v) { return brep.vertices[v].uv; };
-  auto max_u = [&](const BRepLoop* loop) {
-    double best = -HUGE_VAL;
-    for (int v : loop->vertices) best = std::max(best, uv(v).x());
-    return best;
-  };
-  std::sort(holes.begin(), holes.end(),
-            [&](auto a, auto b) { return max_u(a) > max_u(b); });
-  for (size_t h = 0; h < holes.size(); ++h) {
-    const std::vector<int>& hole = holes[h]->vertices;
-    int best_hole = -1, best_outer = -1;
-    double best_distance = HUGE_VAL;
-    for (size_t i = 0; i < hole.size(); ++i) {
-      for (size_t o = 0; o < polygon.size(); ++o) {
-        const double distance = (uv(hole[i]) - uv(polygon[o])).squaredNorm();
-        if (distance >= best_distance) continue;
-        bool clear = true;
-        auto check = [&](const std::vector<int>& loop) {
-          for (size_t k = 0; k < loop.size() && clear; ++k) {
-            clear = !ProperlyCross(uv(hole[i]), uv(polygon[o]), uv(loop[k]),
-                                   uv(loop[(k + 1) % loop.size()]));
-          }
-        };
-        check(polygon);
-        for (size_t other = h; other < holes.size(); ++other) {
-          check(holes[other]->vertices);
-        }
-        if (!clear) continue;
-        best_distance = distance;
-        best_hole = static_cast<int>(i);
-        best_outer = static_cast<int>(o);
-      }
-    }
-    if (best_hole < 0) continue;  // cannot happen for a valid face
-    std::vector<int> joined(polygon.begin(), polygon.begin() + best_outer + 1);
-    for (size_t k = 0; k <= hole.size(); ++k) {
-      joined.push_back(hole[(best_hole + k) % hole.size()]);
-    }
-    joined.insert(joined.end(), polygon.begin() + best_outer, polygon.end());
-    polygon = std::move(joined);
-  }
-  return polygon;
-}
-
 json LoopJson(const BRepLoop& loop) {
   return json{{"vertices", loop.vertices}, {"edges", loop.edges}};
 }
@@ -98,19 +31,9 @@ const char* EdgeKindName(EdgeKind kind) {
   return "?";
 }
 
-PolygonMesh BRepToMesh(const BRep& brep) {
-  PolygonMesh mesh;
-  for (const BRepVertex& v : brep.vertices)
-    mesh.vertices.push_back(v.point_cam);
-  for (const BRepFace& face : brep.faces) {
-    mesh.faces.push_back(face.holes.empty() ? face.outer.vertices
-                                            : Keyhole(brep, face));
-  }
-  return mesh;
-}
-
 std::string BRepToPly(const BRep& brep) {
-  const PolygonMesh mesh = BRepToMesh(brep);
+  std::vector<int> face_of;
+  const PolygonMesh mesh = BRepToMesh(brep, &face_of);
   std::string out =
       "ply\nformat ascii 1.0\ncomment rangebrep B-rep, camera frame\n"
       "element vertex " +
@@ -120,7 +43,8 @@ std::string BRepToPly(const BRep& brep) {
       std::to_string(mesh.faces.size()) +
       "\nproperty list int int vertex_indices\nproperty double nx\n"
       "property double ny\nproperty double nz\nproperty double d\n"
-      "property int region\nproperty int pixels\nelement edge " +
+      "property int face\nproperty int region\nproperty int pixels\n"
+      "element edge " +
       std::to_string(brep.edges.size()) +
       "\nproperty int vertex1\nproperty int vertex2\nproperty uchar kind\n"
       "property int face_left\nproperty int face_right\nend_header\n";
@@ -133,10 +57,10 @@ std::string BRepToPly(const BRep& brep) {
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     out += std::to_string(mesh.faces[f].size());
     for (int v : mesh.faces[f]) out += " " + std::to_string(v);
-    const BRepFace& face = brep.faces[f];
-    std::snprintf(buffer, sizeof buffer, " %.17g %.17g %.17g %.17g %d %d\n",
+    const BRepFace& face = brep.faces[face_of[f]];
+    std::snprintf(buffer, sizeof buffer, " %.17g %.17g %.17g %.17g %d %d %d\n",
                   face.normal_cam.x(), face.normal_cam.y(), face.normal_cam.z(),
-                  face.d, face.region_label, face.pixel_count);
+                  face.d, face_of[f], face.region_label, face.pixel_count);
     out += buffer;
   }
   for (const BRepEdge& e : brep.edges) {

@@ -86,6 +86,13 @@ void RegisterReconstruct(CLI::App& app) {
     if (brep.faces.empty()) {
       throw Failure(input.depth_path + ": no planar face found");
     }
+    std::vector<int> face_of_polygon;
+    const PolygonMesh mesh = BRepToMesh(brep, &face_of_polygon);
+    const std::string problem = CheckBRepMesh(brep, mesh, face_of_polygon);
+    if (!problem.empty()) {
+      throw Failure(input.depth_path +
+                    ": the B-rep's mesh fails its check: " + problem);
+    }
     const Segmentation& seg = result.segmentation.segmentation;
     // Each file is written whole (temporary file, rename); if a later one
     // fails, the earlier ones are removed again.
@@ -94,7 +101,7 @@ void RegisterReconstruct(CLI::App& app) {
       if (!args->output.empty()) {
         WriteFileAtomic(args->output, EndsWith(args->output, ".ply")
                                           ? BRepToPly(brep)
-                                          : MeshToOffText(BRepToMesh(brep)));
+                                          : MeshToOffText(mesh));
         written.push_back(args->output);
       }
       if (!args->json.empty()) {

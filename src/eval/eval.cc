@@ -132,6 +132,56 @@ FileKind SniffResult(const std::string& path) {
   return FileKind::kMesh;
 }
 
+// One region per face of the result: polygons that share an edge and lie in
+// one plane (a face with holes written as several simple polygons, or
+// triangulated) are one face. Returns the group of each polygon, numbered
+// in order of first appearance.
+std::vector<int> CoplanarGroups(const PolygonMesh& mesh) {
+  const int n = static_cast<int>(mesh.faces.size());
+  std::vector<Eigen::Vector3d> normal(n);
+  std::vector<double> offset(n);
+  double scale = 1.0;
+  for (const Eigen::Vector3d& p : mesh.vertices) {
+    scale = std::max(scale, p.cwiseAbs().maxCoeff());
+  }
+  for (int f = 0; f < n; ++f) {
+    std::vector<Eigen::Vector3d> loop;
+    for (int v : mesh.faces[f]) loop.push_back(mesh.vertices[v]);
+    const Eigen::Vector3d m = NewellNormal(loop);
+    normal[f] = m.norm() > 0 ? Eigen::Vector3d(m.normalized())
+                             : Eigen::Vector3d::Zero();
+    offset[f] = loop.empty() ? 0.0 : normal[f].dot(loop[0]);
+  }
+  std::vector<int> parent(n);
+  for (int f = 0; f < n; ++f) parent[f] = f;
+  auto find = [&](int f) {
+    while (parent[f] != f) f = parent[f] = parent[parent[f]];
+    return f;
+  };
+  std::map<std::pair<int, int>, std::vector<int>> users;
+  for (int f = 0; f < n; ++f) {
+    const auto& loop = mesh.faces[f];
+    for (size_t k = 0; k < loop.size(); ++k) {
+      users[std::minmax(loop[k], loop[(k + 1) % loop.size()])].push_back(f);
+    }
+  }
+  for (const auto& [edge, faces] : users) {
+    if (faces.size() != 2) continue;
+    const int a = faces[0], b = faces[1];
+    if (normal[a].dot(normal[b]) > 1.0 - 1e-12 &&
+        std::abs(offset[a] - offset[b]) <= 1e-9 * scale) {
+      parent[find(a)] = find(b);
+    }
+  }
+  std::map<int, int> number;
+  std::vector<int> group(n);
+  for (int f = 0; f < n; ++f) {
+    group[f] =
+        number.emplace(find(f), static_cast<int>(number.size())).first->second;
+  }
+  return group;
+}
+
 }  // namespace
 
 void EvalOptions::Check() const {
@@ -157,17 +207,23 @@ EvalReport EvaluateMesh(const PolygonMesh& mesh, const EvalScene& scene,
   }
   const RenderResult render = eval_internal::RenderMesh(mesh, scene.camera);
   CheckResultSize("the rendered mesh", render.face.size(), scene);
+  const std::vector<int> group = CoplanarGroups(mesh);
   std::vector<int> machine(render.face.size());
-  for (size_t i = 0; i < machine.size(); ++i) machine[i] = render.face[i] + 1;
+  for (size_t i = 0; i < machine.size(); ++i) {
+    machine[i] = render.face[i] < 0 ? 0 : group[render.face[i]] + 1;
+  }
 
   EvalReport report = ScoreRegions(machine, scene, options);
   report.result_kind = ResultKind::kMesh;
 
-  // A face's normal is its plane's (Newell); label = face index + 1.
+  // A face's normal is its plane's (Newell); label = group + 1.
   std::map<int, Eigen::Vector3d> normals;
   for (const RegionPair& pair : report.hoover.correct_pairs) {
+    const int first = static_cast<int>(
+        std::find(group.begin(), group.end(), pair.machine - 1) -
+        group.begin());
     std::vector<Eigen::Vector3d> loop;
-    for (int v : mesh.faces[pair.machine - 1]) loop.push_back(mesh.vertices[v]);
+    for (int v : mesh.faces[first]) loop.push_back(mesh.vertices[v]);
     const Eigen::Vector3d n = NewellNormal(loop);
     if (n.norm() > 0.0) normals[pair.machine] = n.normalized();
   }

@@ -1,4 +1,5 @@
-# The exact stage: the only CGAL translation units besides solids (DESIGN.md).
+# The exact stage and the B-rep's mesh: the only CGAL translation units
+# besides synth's convex hull and the solids (DESIGN.md).
 rangebrep_stage(geom SOURCES exact_lines.cc face_arrangement.cc brep_assembly.cc
-  DEPENDS rangebrep_brep rangebrep_camera rangebrep_segment
+  brep_mesh.cc DEPENDS rangebrep_camera rangebrep_segment
   PRIVATE_DEPENDS CGAL::CGAL)
