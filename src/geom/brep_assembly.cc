@@ -298,9 +298,10 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
   SnapJumpLines(input, options, &lines);
   Assembler assembler(input, camera, planes, lines);
   ExactStageResult result;
+  const std::vector<PixelBox> boxes = FaceBoxes(input);
   for (size_t f = 0; f < input.faces.size(); ++f) {
     const FaceArrangement arrangement =
-        ArrangeFace(input, static_cast<int>(f), lines, options);
+        ArrangeFace(input, static_cast<int>(f), boxes[f], lines, options);
     ExactStageResult::FaceReport report;
     report.label = input.faces[f].label;
     report.candidate_lines = static_cast<int>(lines.per_face[f].size());

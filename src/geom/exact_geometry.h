@@ -105,10 +105,17 @@ struct FaceArrangement {
   int kept_cells = 0;
 };
 
+// Each face's pixel bounding box (inclusive; u1 < 0 for none), in one pass
+// over the labels.
+struct PixelBox {
+  int u0, v0, u1, v1;
+};
+std::vector<PixelBox> FaceBoxes(const ExactStageInput& input);
+
 // The face's exact Arrangement_2 of its candidate lines, cells kept by the
 // support of the face's pixels ("compare"), their union's loops.
 FaceArrangement ArrangeFace(const ExactStageInput& input, int face,
-                            const CandidateLines& lines,
+                            const PixelBox& box, const CandidateLines& lines,
                             const ExactStageOptions& options);
 
 // The exact value of x as "p/q" (or "p") in lowest terms, and rounded once

@@ -1,6 +1,7 @@
 // Exact planes, the camera's exact image map, and each face's candidate
 // boundary lines (thesis 3.2.7, "combine").
 #include <gmp.h>
+#include <gmpxx.h>
 #include <mpfr.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <cstring>
 #include <map>
 #include <sstream>
+#include <type_traits>
 
 #include "geom/exact_geometry.h"
 
@@ -78,7 +80,8 @@ ExactPlane MakeExactPlane(const ExactStageInput::Face& face,
 
 namespace {
 
-using BorderSamples = std::map<std::pair<int, int>, std::vector<Eigen::Vector2d>>;
+using BorderSamples =
+    std::map<std::pair<int, int>, std::vector<Eigen::Vector2d>>;
 
 // Where two regions meet: the midpoint of every row and column step from a
 // pixel of one to the next labelled pixel, when that is another region's,
@@ -115,14 +118,16 @@ BorderSamples FindBorderSamples(const ExactStageInput& input, int max_gap) {
 // Thesis 3.2.7 "compare": a roof line is kept where the two regions'
 // border runs along it, which a line of two nearly parallel planes, or of
 // regions that meet at a jump, does not.
-bool BorderFollows(const Line2& line, const std::vector<Eigen::Vector2d>& border,
+bool BorderFollows(const Line2& line,
+                   const std::vector<Eigen::Vector2d>& border,
                    const ExactStageOptions& options) {
   const double a = CGAL::to_double(line.a()), b = CGAL::to_double(line.b());
   const double c = CGAL::to_double(line.c());
   const double norm = std::hypot(a, b);
   int near = 0;
   for (const Eigen::Vector2d& p : border) {
-    near += std::abs(a * p.x() + b * p.y() + c) <= options.roof_support_px * norm;
+    near +=
+        std::abs(a * p.x() + b * p.y() + c) <= options.roof_support_px * norm;
   }
   return near > 0 && near >= options.min_roof_support * border.size();
 }
@@ -301,13 +306,28 @@ void SnapJumpLines(const ExactStageInput& input,
   }
 }
 
+namespace {
+
+// The exact value as a GMP rational (Epeck's exact type is gmpxx's
+// mpq_class where GMPXX is found, as on Debian; otherwise through text).
+template <typename Exact>
+void ToMpq(const Exact& x, mpq_t out) {
+  if constexpr (std::is_same_v<Exact, mpq_class>) {
+    mpq_set(out, x.get_mpq_t());
+  } else {
+    std::ostringstream text;
+    text << x;
+    mpq_set_str(out, text.str().c_str(), 10);
+    mpq_canonicalize(out);
+  }
+}
+
+}  // namespace
+
 std::string ExactString(const FT& x) {
-  std::ostringstream text;
-  text << CGAL::exact(x);
   mpq_t q;
   mpq_init(q);
-  mpq_set_str(q, text.str().c_str(), 10);
-  mpq_canonicalize(q);
+  ToMpq(CGAL::exact(x), q);
   char* digits = mpq_get_str(nullptr, 10, q);
   std::string out(digits);
   void (*free_function)(void*, size_t);
@@ -318,10 +338,9 @@ std::string ExactString(const FT& x) {
 }
 
 double RoundToNearest(const FT& x) {
-  const std::string text = ExactString(x);
   mpq_t q;
   mpq_init(q);
-  mpq_set_str(q, text.c_str(), 10);
+  ToMpq(CGAL::exact(x), q);
   mpfr_t f;
   mpfr_init2(f, 53);
   mpfr_set_q(f, q, MPFR_RNDN);

@@ -1,6 +1,7 @@
 // One face's exact arrangement of its candidate lines, the cells its pixels
 // support, and the loops of their union (thesis 3.2.7 "compare", 3.2.8 and
 // 3.2.9, done on an Arrangement_2 instead of pairwise line intersections).
+#include <CGAL/Arr_consolidated_curve_data_traits_2.h>
 #include <CGAL/Arr_extended_dcel.h>
 #include <CGAL/Arr_segment_traits_2.h>
 #include <CGAL/Arrangement_2.h>
@@ -13,31 +14,17 @@
 namespace rangebrep::geom {
 namespace {
 
-using Traits = CGAL::Arr_segment_traits_2<Kernel>;
+using SegmentTraits = CGAL::Arr_segment_traits_2<Kernel>;
+// Each curve carries the candidate lines it lies on (-1: a side of the
+// clipping rectangle inside the image), so an edge's line is known without
+// exact tests.
+using Traits = CGAL::Arr_consolidated_curve_data_traits_2<SegmentTraits, int>;
 // Face data: -1 undecided, 0 not the face's, 1 the face's.
 using Dcel = CGAL::Arr_face_extended_dcel<Traits, int>;
 using Arrangement = CGAL::Arrangement_2<Traits, Dcel>;
 using Segment2 = Kernel::Segment_2;
+using Curve = Traits::Curve_2;
 using Rect = Kernel::Iso_rectangle_2;
-
-struct PixelBox {
-  int u0, v0, u1, v1;  // inclusive
-};
-
-bool FaceBox(const ExactStageInput& input, int label, PixelBox* box) {
-  *box = {input.width, input.height, -1, -1};
-  for (int v = 0; v < input.height; ++v) {
-    const int* row = input.labels.data() + static_cast<size_t>(v) * input.width;
-    for (int u = 0; u < input.width; ++u) {
-      if (row[u] != label) continue;
-      box->u0 = std::min(box->u0, u);
-      box->u1 = std::max(box->u1, u);
-      box->v0 = std::min(box->v0, v);
-      box->v1 = std::max(box->v1, v);
-    }
-  }
-  return box->u1 >= 0;
-}
 
 // Pixels whose centres lie in a convex cell: the face's own, all.
 struct CellCount {
@@ -128,39 +115,35 @@ void DecideSmallCells(Arrangement* arr) {
   }
 }
 
+// The line an edge lies on: the smallest id of its curve's lines (several
+// when candidate lines overlap there), -1 for none.
+int EdgeLine(Arrangement::Halfedge_const_handle edge) {
+  int best = -1;
+  for (int id : edge->curve().data()) {
+    if (id >= 0 && (best < 0 || id < best)) best = id;
+  }
+  return best;
+}
+
 // The loop of a CCB as image points, without the vertices where it goes
-// straight on (a removed line crossed there), reversed into the sensor's
-// orientation (the image's v axis points down).
-ImageLoop ReadLoop(Arrangement::Ccb_halfedge_const_circulator first,
-                   const CandidateLines& lines,
-                   const std::vector<int>& face_lines) {
+// straight on (two edges on one line: a removed line crossed there),
+// reversed into the sensor's orientation (the image's v axis points down).
+ImageLoop ReadLoop(Arrangement::Ccb_halfedge_const_circulator first) {
   std::vector<Point2> points;
+  std::vector<int> lines;
   auto edge = first;
   do {
     points.push_back(edge->source()->point());
+    lines.push_back(EdgeLine(edge));
   } while (++edge != first);
-  std::vector<Point2> corners;
-  const size_t n = points.size();
-  for (size_t k = 0; k < n; ++k) {
-    if (!CGAL::collinear(points[(k + n - 1) % n], points[k],
-                         points[(k + 1) % n])) {
-      corners.push_back(points[k]);
-    }
-  }
-  std::reverse(corners.begin(), corners.end());
+  // Reversed: point k of the loop is followed by the edge that led into it.
   ImageLoop loop;
-  loop.points = corners;
-  for (size_t k = 0; k < corners.size(); ++k) {
-    const Point2& p = corners[k];
-    const Point2& q = corners[(k + 1) % corners.size()];
-    int on = -1;
-    for (int id : face_lines) {
-      if (lines.lines[id].line.has_on(p) && lines.lines[id].line.has_on(q)) {
-        on = id;
-        break;
-      }
-    }
-    loop.line.push_back(on);
+  const size_t n = points.size();
+  for (size_t k = n; k-- > 0;) {
+    const int in = lines[(k + n - 1) % n], out = lines[k];
+    if (in == out && in >= 0) continue;
+    loop.points.push_back(points[k]);
+    loop.line.push_back(in);
   }
   return loop;
 }
@@ -171,9 +154,17 @@ bool ArrangeIn(const ExactStageInput& input, int face,
                const CandidateLines& lines, const ExactStageOptions& options,
                const Rect& rect, const Rect& image, FaceArrangement* out) {
   const int label = input.faces[face].label;
-  std::vector<Segment2> segments;
+  std::vector<Curve> segments;
   for (int k = 0; k < 4; ++k) {
-    segments.emplace_back(rect.vertex(k), rect.vertex((k + 1) % 4));
+    // Side k runs from rect.vertex(k) to vertex(k + 1): top, right,
+    // bottom, left; the image border's candidate lines are 0 left, 1 right,
+    // 2 top, 3 bottom.
+    const Segment2 side(rect.vertex(k), rect.vertex((k + 1) % 4));
+    const Segment2 frame(image.vertex(k), image.vertex((k + 1) % 4));
+    static constexpr int kBorderLine[4] = {2, 1, 3, 0};
+    segments.emplace_back(
+        side, side.supporting_line() == frame.supporting_line() ? kBorderLine[k]
+                                                                : -1);
   }
   const std::vector<int>& face_lines = lines.per_face[face];
   for (int id : face_lines) {
@@ -181,7 +172,7 @@ bool ArrangeIn(const ExactStageInput& input, int face,
     const auto cut = CGAL::intersection(rect, lines.lines[id].line);
     if (!cut) continue;
     if (const Segment2* s = boost::get<Segment2>(&*cut)) {
-      if (!s->is_degenerate()) segments.push_back(*s);
+      if (!s->is_degenerate()) segments.emplace_back(*s, id);
     }
   }
   Arrangement arr;
@@ -213,15 +204,7 @@ bool ArrangeIn(const ExactStageInput& input, int face,
   // A kept cell on a side of rect inside the image: rect was too small.
   for (auto edge = arr.edges_begin(); edge != arr.edges_end(); ++edge) {
     if (edge->face()->data() == edge->twin()->face()->data()) continue;
-    const Segment2 s(edge->source()->point(), edge->target()->point());
-    for (int k = 0; k < 4; ++k) {
-      const Segment2 side(rect.vertex(k), rect.vertex((k + 1) % 4));
-      const Segment2 frame(image.vertex(k), image.vertex((k + 1) % 4));
-      if (side != frame && side.supporting_line().has_on(s.source()) &&
-          side.supporting_line().has_on(s.target())) {
-        return false;
-      }
-    }
+    if (EdgeLine(edge) < 0) return false;
   }
 
   out->kept_cells = 0;
@@ -242,10 +225,10 @@ bool ArrangeIn(const ExactStageInput& input, int face,
   for (auto cell = arr.faces_begin(); cell != arr.faces_end(); ++cell) {
     if (cell->data() != 1) continue;
     ImageFace component;
-    component.outer = ReadLoop(cell->outer_ccb(), lines, face_lines);
+    component.outer = ReadLoop(cell->outer_ccb());
     for (auto hole = cell->inner_ccbs_begin(); hole != cell->inner_ccbs_end();
          ++hole) {
-      component.holes.push_back(ReadLoop(*hole, lines, face_lines));
+      component.holes.push_back(ReadLoop(*hole));
     }
     out->components.push_back(std::move(component));
   }
@@ -254,12 +237,36 @@ bool ArrangeIn(const ExactStageInput& input, int face,
 
 }  // namespace
 
+std::vector<PixelBox> FaceBoxes(const ExactStageInput& input) {
+  int max_label = 0;
+  for (const ExactStageInput::Face& f : input.faces) {
+    max_label = std::max(max_label, f.label);
+  }
+  std::vector<PixelBox> by_label(max_label + 1,
+                                 {input.width, input.height, -1, -1});
+  for (int v = 0; v < input.height; ++v) {
+    const int* row = input.labels.data() + static_cast<size_t>(v) * input.width;
+    for (int u = 0; u < input.width; ++u) {
+      const int l = row[u];
+      if (l <= 0 || l > max_label) continue;
+      PixelBox& box = by_label[l];
+      box.u0 = std::min(box.u0, u);
+      box.u1 = std::max(box.u1, u);
+      box.v0 = std::min(box.v0, v);
+      box.v1 = std::max(box.v1, v);
+    }
+  }
+  std::vector<PixelBox> out;
+  for (const ExactStageInput::Face& f : input.faces)
+    out.push_back(by_label[f.label]);
+  return out;
+}
+
 FaceArrangement ArrangeFace(const ExactStageInput& input, int face,
-                            const CandidateLines& lines,
+                            const PixelBox& box, const CandidateLines& lines,
                             const ExactStageOptions& options) {
   FaceArrangement out;
-  PixelBox box;
-  if (!FaceBox(input, input.faces[face].label, &box)) return out;
+  if (box.u1 < 0) return out;  // no pixels
   const Rect image(Point2(-0.5, -0.5),
                    Point2(input.width - 0.5, input.height - 0.5));
   // First within the face's bounding box and a margin (most cells of the
