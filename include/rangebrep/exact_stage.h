@@ -64,6 +64,10 @@ struct ExactStageOptions {
   int border_gap_px = 4;
   double roof_support_px = 3.0;
   double min_roof_support = 0.3;
+  // Adjacent regions with no candidate line along their border get the
+  // line fitted to it when it has at least this many samples, all within
+  // roof_support_px of the line (0 = never).
+  int min_border_line_samples = 10;
   // Where a roof line ends at the outline, each of its two faces has its
   // own jump line there; when they cut the roof line within snap_px of each
   // other (and near both lines' ends), both are turned about their other

@@ -62,6 +62,9 @@ void ExactStageOptions::Check() const {
   if (!(min_roof_support >= 0 && min_roof_support <= 1)) {
     throw std::invalid_argument("exact stage: min_roof_support not in [0, 1]");
   }
+  if (min_border_line_samples < 0) {
+    throw std::invalid_argument("exact stage: min_border_line_samples < 0");
+  }
   if (!(snap_px >= 0 && snap_px <= 100)) {
     throw std::invalid_argument("exact stage: snap_px not in [0, 100]");
   }

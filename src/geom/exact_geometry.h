@@ -63,7 +63,7 @@ struct CandidateLine {
   LineKind kind = LineKind::kJump;
   int face_a = -1;  // roof: the two faces (indices into input.faces)
   int face_b = -1;
-  int jump = -1;  // jump: index into input.jump_lines
+  int jump = -1;  // jump: index into input.jump_lines, -1 for a border fit
 };
 
 struct CandidateLines {

@@ -132,6 +132,33 @@ bool BorderFollows(const Line2& line,
   return near > 0 && near >= options.min_roof_support * border.size();
 }
 
+// The total-least-squares line of a region border's samples, if it is
+// straight: enough samples, all within roof_support_px of the line.
+bool FitBorderLine(const std::vector<Eigen::Vector2d>& border,
+                   const ExactStageOptions& options, Line2* line) {
+  if (options.min_border_line_samples == 0 ||
+      static_cast<int>(border.size()) < options.min_border_line_samples) {
+    return false;
+  }
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& p : border) mean += p;
+  mean /= static_cast<double>(border.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& p : border) {
+    scatter += (p - mean) * (p - mean).transpose();
+  }
+  // The normal is the eigenvector of the smaller eigenvalue.
+  const double sxx = scatter(0, 0), syy = scatter(1, 1), sxy = scatter(0, 1);
+  const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);  // of the line
+  const Eigen::Vector2d normal(-std::sin(angle), std::cos(angle));
+  const double c = -normal.dot(mean);
+  for (const Eigen::Vector2d& p : border) {
+    if (std::abs(normal.dot(p) + c) > options.roof_support_px) return false;
+  }
+  *line = Line2(FT(normal.x()), FT(normal.y()), FT(c));
+  return true;
+}
+
 void AddUnique(const std::vector<CandidateLine>& lines, int id,
                std::vector<int>* face_lines) {
   const Line2& line = lines[id].line;
@@ -204,6 +231,32 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
       AddUnique(out.lines, id, &out.per_face[n]);
     }
   }
+  // Two adjacent regions with no candidate line along their border (no roof
+  // line passed "compare", no jump line was found there) would each reach
+  // into the other's cells: the line fitted to their border separates them,
+  // when the border is straight. It is a jump edge of both (their planes do
+  // not meet there).
+  for (const RegionAdjacency& adjacency : input.adjacency) {
+    const auto a = index_of_label.find(adjacency.label_a);
+    const auto b = index_of_label.find(adjacency.label_b);
+    if (a == index_of_label.end() || b == index_of_label.end()) continue;
+    const auto samples = border.find({adjacency.label_a, adjacency.label_b});
+    if (samples == border.end()) continue;
+    bool separated = false;
+    for (int face : {a->second, b->second}) {
+      for (int id : out.per_face[face]) {
+        separated = separated || (out.lines[id].kind != LineKind::kBorder &&
+                                  BorderFollows(out.lines[id].line,
+                                                samples->second, options));
+      }
+    }
+    Line2 line;
+    if (separated || !FitBorderLine(samples->second, options, &line)) continue;
+    const int id = static_cast<int>(out.lines.size());
+    out.lines.push_back({line, LineKind::kJump});
+    AddUnique(out.lines, id, &out.per_face[a->second]);
+    AddUnique(out.lines, id, &out.per_face[b->second]);
+  }
   return out;
 }
 
@@ -231,7 +284,7 @@ void SnapJumpLines(const ExactStageInput& input,
   }
   auto owner = [&](int id) {
     const CandidateLine& c = lines->lines[id];
-    if (c.kind != LineKind::kJump) return -1;
+    if (c.kind != LineKind::kJump || c.jump < 0) return -1;
     const auto found = index_of_label.find(input.jump_lines[c.jump].face_label);
     return found == index_of_label.end() ? -1 : found->second;
   };
