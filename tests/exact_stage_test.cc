@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "exact_fixture.h"
@@ -222,6 +223,40 @@ TEST(ExactStage, PyramidApexIsOneVertexOfFourFaces) {
   for (const BRepFace& face : brep.faces) {
     EXPECT_EQ(face.outer.vertices.size(), 3u);
   }
+}
+
+TEST(ExactStage, NearlyMeetingPlanesAreSnappedToOneApex) {
+  const Polyhedron pyramid = MakeConvexHull({{-30, -30, 230},
+                                             {30, -30, 230},
+                                             {30, 30, 230},
+                                             {-30, 30, 230},
+                                             {0, 0, 190}});
+  ExactScene scene = MakeExactScene({pyramid}, TestPinhole());
+  ASSERT_EQ(scene.input.faces.size(), 4u);
+  // The face with the fewest pixels moved by a tenth of a pixel footprint
+  // (0.38 at the apex): four corners of three planes each, 0.03 apart.
+  auto fewest =
+      std::min_element(scene.input.faces.begin(), scene.input.faces.end(),
+                       [](const auto& a, const auto& b) {
+                         return a.pixel_count < b.pixel_count;
+                       });
+  fewest->d += 0.04 * fewest->normal_cam.norm();
+  const ExactStageResult result = BuildBRep(scene.input);
+  EXPECT_EQ(result.snapped_planes, 1);
+  const BRep& brep = result.brep;
+  EXPECT_EQ(brep.vertices.size(), 5u);  // one apex, not four
+  EXPECT_EQ(brep.edges.size(), 8u);
+  for (const BRepFace& face : brep.faces) {
+    EXPECT_EQ(face.outer.vertices.size(), 3u);
+  }
+  EXPECT_EQ(VertexStrings(brep).count({"0", "0", "190"}), 1u);
+  std::vector<int> face_of;
+  const PolygonMesh mesh = BRepToMesh(brep, &face_of);
+  EXPECT_EQ(CheckBRepMesh(brep, mesh, face_of), "");
+  // Without snapping the four corners stay apart.
+  ExactStageOptions no_snap;
+  no_snap.snap_px = 0;
+  EXPECT_GT(BuildBRep(scene.input, no_snap).brep.vertices.size(), 5u);
 }
 
 TEST(ExactStage, ThroughHoleGivesAFaceWithAHole) {

@@ -39,8 +39,8 @@ struct ExactStageInput {
   struct Line {
     Eigen::Vector3d line_uv = Eigen::Vector3d::Zero();
     int face_label = 0;
-    // Where its pixels start and end along it (equal: unknown); exact
-    // inputs leave them unknown.
+    // Where its pixels start and end along it; equal: unknown, and the
+    // line is not snapped (exact inputs, whose lines meet where they must).
     Eigen::Vector2d start_uv = Eigen::Vector2d::Zero();
     Eigen::Vector2d end_uv = Eigen::Vector2d::Zero();
   };
@@ -73,6 +73,11 @@ struct ExactStageOptions {
   // other (and near both lines' ends), both are turned about their other
   // ends to pass through the midpoint, so the two faces share one vertex.
   double snap_px = 2.0;
+  // Four or more planes whose corners lie within snap_px pixel footprints
+  // of each other are made to meet in one exact point: the three with the
+  // most pixels fix it, each other moves along its normal, by at most
+  // max(snap_rms_factor * its fit's rms, snap_px footprints).
+  double snap_rms_factor = 3.0;
   void Check() const;  // throws std::invalid_argument naming the field
 };
 
@@ -86,6 +91,7 @@ struct ExactStageResult {
     int cells = 0;
     int kept_cells = 0;
   };
+  int snapped_planes = 0;  // planes moved to meet a cluster's point
   std::vector<FaceReport> faces;
   double milliseconds = 0.0;
 };

@@ -65,6 +65,9 @@ void ExactStageOptions::Check() const {
   if (min_border_line_samples < 0) {
     throw std::invalid_argument("exact stage: min_border_line_samples < 0");
   }
+  if (!(snap_rms_factor >= 0 && snap_rms_factor <= 100)) {
+    throw std::invalid_argument("exact stage: snap_rms_factor not in [0, 100]");
+  }
   if (!(snap_px >= 0 && snap_px <= 100)) {
     throw std::invalid_argument("exact stage: snap_px not in [0, 100]");
   }
@@ -297,10 +300,11 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
   for (const ExactStageInput::Face& face : input.faces) {
     planes.push_back(MakeExactPlane(face, camera));
   }
+  ExactStageResult result;
+  result.snapped_planes = SnapPlaneClusters(input, options, &planes);
   CandidateLines lines = MakeCandidateLines(input, planes, camera, options);
   SnapJumpLines(input, options, &lines);
   Assembler assembler(input, camera, planes, lines);
-  ExactStageResult result;
   const std::vector<PixelBox> boxes = FaceBoxes(input);
   for (size_t f = 0; f < input.faces.size(); ++f) {
     const FaceArrangement arrangement =

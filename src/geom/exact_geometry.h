@@ -55,6 +55,15 @@ struct ExactCamera {
 ExactPlane MakeExactPlane(const ExactStageInput::Face& face,
                           const ExactCamera& camera);
 
+// Clusters of four or more planes meeting at almost one point (within
+// options.snap_px pixel footprints): the three best supported fix the exact
+// point, the others are moved along their normals through it when that
+// moves them by at most max(snap_rms_factor * rms, snap_px footprints).
+// Returns how many planes moved.
+int SnapPlaneClusters(const ExactStageInput& input,
+                      const ExactStageOptions& options,
+                      std::vector<ExactPlane>* planes);
+
 enum class LineKind { kRoof, kJump, kBorder };
 
 // A candidate boundary line in the image, shared by the faces it may bound.

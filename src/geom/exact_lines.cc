@@ -266,11 +266,11 @@ Eigen::Vector2d ToDouble(const Point2& p) {
   return {CGAL::to_double(p.x()), CGAL::to_double(p.y())};
 }
 
-// The distance from p to the nearer end of a jump line's pixels, 0 where
-// its extent is unknown.
+// The distance from p to the nearer end of a jump line's pixels; infinite
+// where its extent is unknown (exact inputs: their lines are not snapped).
 double DistanceToEnd(const ExactStageInput::Line& line,
                      const Eigen::Vector2d& p) {
-  if (line.start_uv == line.end_uv) return 0.0;
+  if (line.start_uv == line.end_uv) return HUGE_VAL;
   return std::min((p - line.start_uv).norm(), (p - line.end_uv).norm());
 }
 
@@ -292,6 +292,51 @@ void SnapJumpLines(const ExactStageInput& input,
   // it (Sobel bands, mixed pixels), hence the slack.
   const double near_end = 2.0 * options.snap_px + 2.0;
   std::map<int, std::vector<Point2>> snaps;  // jump line -> points
+  auto snapped_near = [&](int id, const Eigen::Vector2d& p) {
+    const auto found = snaps.find(id);
+    if (found == snaps.end()) return false;
+    for (const Point2& q : found->second) {
+      if ((ToDouble(q) - p).norm() <= options.snap_px) return true;
+    }
+    return false;
+  };
+  // First the face's corners where two roof lines meet (three planes, the
+  // best-determined points there are): a jump line of the face ending
+  // there passes through it.
+  const int faces = static_cast<int>(input.faces.size());
+  for (int f = 0; f < faces; ++f) {
+    std::vector<int> roofs, jumps;
+    for (int id : lines->per_face[f]) {
+      if (lines->lines[id].kind == LineKind::kRoof) roofs.push_back(id);
+      if (owner(id) == f) jumps.push_back(id);
+    }
+    for (size_t i = 0; i < roofs.size(); ++i) {
+      for (size_t j = i + 1; j < roofs.size(); ++j) {
+        const auto cut = CGAL::intersection(lines->lines[roofs[i]].line,
+                                            lines->lines[roofs[j]].line);
+        if (!cut) continue;
+        const Point2* corner = boost::get<Point2>(&*cut);
+        if (corner == nullptr) continue;
+        const Eigen::Vector2d c = ToDouble(*corner);
+        for (int id : jumps) {
+          const Line2& line = lines->lines[id].line;
+          const double a = CGAL::to_double(line.a()),
+                       b = CGAL::to_double(line.b()),
+                       cc = CGAL::to_double(line.c());
+          if (std::abs(a * c.x() + b * c.y() + cc) >
+                  options.snap_px * std::hypot(a, b) ||
+              DistanceToEnd(input.jump_lines[lines->lines[id].jump], c) >
+                  near_end ||
+              snapped_near(id, c)) {
+            continue;
+          }
+          snaps[id].push_back(*corner);
+        }
+      }
+    }
+  }
+  // Then the ends of roof lines at the outline, where each of the two
+  // faces has its own jump line.
   for (const CandidateLine& roof : lines->lines) {
     if (roof.kind != LineKind::kRoof) continue;
     for (int a : lines->per_face[roof.face_a]) {
@@ -312,6 +357,7 @@ void SnapJumpLines(const ExactStageInput& input,
                 near_end) {
           continue;
         }
+        if (snapped_near(a, da) || snapped_near(b, db)) continue;
         const Point2 mid = CGAL::midpoint(*pa, *pb);
         snaps[a].push_back(mid);
         snaps[b].push_back(mid);
