@@ -37,7 +37,8 @@ TEST(ReconstructCli, WritesOffPlyJsonAndLabels) {
   auto result =
       RunCli("reconstruct " + Quote(prefix + ".depth.png") + " -o " +
              Quote(dir / "box.off") + " --json " + Quote(dir / "box.json") +
-             " --labels " + Quote(dir / "labels.png"));
+             " --thesis-table " + Quote(dir / "box.txt") + " --labels " +
+             Quote(dir / "labels.png"));
   ASSERT_EQ(result.status, 0) << result.output;
   EXPECT_TRUE(std::regex_search(
       result.output, std::regex(R"(: 3 faces, 9 edges, 7 vertices;)")))
@@ -68,6 +69,12 @@ TEST(ReconstructCli, WritesOffPlyJsonAndLabels) {
   EXPECT_EQ(convex, 3);
   EXPECT_EQ(jump, 6);
   EXPECT_TRUE(std::filesystem::exists(dir / "labels.png"));
+  // The thesis's Table 1.1: three surfaces of four vertices each.
+  const std::string table = ReadText(dir / "box.txt");
+  EXPECT_EQ(table.rfind("3 surfaces\n", 0), 0u) << table;
+  EXPECT_NE(table.find("on surface 2, there are altogether 4 vertices."),
+            std::string::npos)
+      << table;
 
   // PLY: the same mesh, with face and edge elements.
   result = RunCli("reconstruct " + Quote(prefix + ".depth.png") + " -o " +

@@ -84,6 +84,12 @@ std::string CheckBRepMesh(const BRep& brep, const PolygonMesh& mesh,
 // Coordinates with 17 significant digits.
 std::string BRepToPly(const BRep& brep);
 
+// The B-rep as the text of the thesis's Table 1.1: "N surfaces", then per
+// face "on surface k, there are altogether n vertices." and its outer loop
+// "in counter-clockwise order" as (x y z) triples (camera frame, 3
+// decimals), then each hole's loop, clockwise.
+std::string BRepToThesisTable(const BRep& brep);
+
 // The JSON B-rep: vertices (xyz, exact, uv), faces (plane, region, pixels,
 // outer and hole loops as vertex and edge indices), edges (vertices, kind,
 // faces on each side).

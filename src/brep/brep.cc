@@ -71,6 +71,34 @@ std::string BRepToPly(const BRep& brep) {
   return out;
 }
 
+std::string BRepToThesisTable(const BRep& brep) {
+  std::string out = std::to_string(brep.faces.size()) + " surfaces\n";
+  char buffer[128];
+  auto loop_text = [&](const BRepLoop& loop) {
+    std::string text;
+    for (size_t k = 0; k < loop.vertices.size(); ++k) {
+      const Eigen::Vector3d& p = brep.vertices[loop.vertices[k]].point_cam;
+      std::snprintf(buffer, sizeof buffer, "%s(%.3f %.3f %.3f)",
+                    k == 0 ? "" : (k % 4 == 0 ? "\n" : " "), p.x(), p.y(),
+                    p.z());
+      text += buffer;
+    }
+    return text + "\n";
+  };
+  for (size_t f = 0; f < brep.faces.size(); ++f) {
+    const BRepFace& face = brep.faces[f];
+    out += "\non surface " + std::to_string(f) + ", there are altogether " +
+           std::to_string(face.outer.vertices.size()) + " vertices.\n";
+    out += "in counter-clockwise order they are:\n" + loop_text(face.outer);
+    for (size_t h = 0; h < face.holes.size(); ++h) {
+      out += "hole " + std::to_string(h) + " of surface " + std::to_string(f) +
+             ", " + std::to_string(face.holes[h].vertices.size()) +
+             " vertices in clockwise order:\n" + loop_text(face.holes[h]);
+    }
+  }
+  return out;
+}
+
 std::string BRepToJson(const BRep& brep, int indent) {
   json vertices = json::array();
   for (const BRepVertex& v : brep.vertices) {

@@ -1,6 +1,6 @@
 // rangebrep reconstruct INPUT -o OUT.off|OUT.ply [--json OUT.json]
-// [--labels OUT.png] [--debug DIR]: the B-rep of the visible faces of a
-// range image (the main job, thesis chapter 3).
+// [--thesis-table OUT.txt] [--labels OUT.png] [--debug DIR]: the B-rep of the
+// visible faces of a range image (the main job, thesis chapter 3).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -41,6 +41,7 @@ void RegisterReconstruct(CLI::App& app) {
     DepthInputOptions read;
     std::string output;
     std::string json;
+    std::string thesis_table;
     std::string labels;
     std::string debug;
   };
@@ -56,22 +57,25 @@ void RegisterReconstruct(CLI::App& app) {
                   "the B-rep as a polygon mesh, .off or .ply (camera frame)");
   sub->add_option("--json", args->json,
                   "the B-rep as JSON: vertices (exact too), faces, edges");
+  sub->add_option("--thesis-table", args->thesis_table,
+                  "the B-rep as the text of the thesis's Table 1.1");
   sub->add_option("--labels", args->labels,
                   "region labels, 16-bit PNG (0 = unlabelled)");
   sub->add_option("--debug", args->debug,
                   "write a PNG of every intermediate map into this folder");
   sub->callback([args] {
     args->read.Check();
-    if (args->output.empty() && args->json.empty()) {
+    if (args->output.empty() && args->json.empty() &&
+        args->thesis_table.empty()) {
       throw std::invalid_argument(
-          "reconstruct: give -o OUT.off|.ply or --json");
+          "reconstruct: give -o OUT.off|.ply, --json or --thesis-table");
     }
     if (!args->output.empty() && !EndsWith(args->output, ".off") &&
         !EndsWith(args->output, ".ply")) {
       throw std::invalid_argument("reconstruct: -o must end in .off or .ply");
     }
     for (const std::string* path :
-         {&args->output, &args->json, &args->labels}) {
+         {&args->output, &args->json, &args->thesis_table, &args->labels}) {
       CheckFolder(*path);
     }
     const DepthInput input = ReadDepthInput(args->input, args->read);
@@ -107,6 +111,10 @@ void RegisterReconstruct(CLI::App& app) {
       if (!args->json.empty()) {
         WriteFileAtomic(args->json, BRepToJson(brep));
         written.push_back(args->json);
+      }
+      if (!args->thesis_table.empty()) {
+        WriteFileAtomic(args->thesis_table, BRepToThesisTable(brep));
+        written.push_back(args->thesis_table);
       }
       if (!args->labels.empty()) {
         std::vector<uint16_t> pixels(seg.labels.begin(), seg.labels.end());
