@@ -2,6 +2,8 @@
 // back, and its refusals.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -10,6 +12,7 @@
 #include "rangebrep/eval.h"
 #include "rangebrep/io.h"
 #include "rangebrep/mesh.h"
+#include "rangebrep/render.h"
 #include "test_util.h"
 
 namespace rangebrep {
@@ -86,6 +89,65 @@ TEST(ReconstructCli, WritesOffPlyJsonAndLabels) {
   const std::string text = ReadText(dir / "box.ply");
   EXPECT_NE(text.find("element edge 9"), std::string::npos);
   EXPECT_NE(text.find("property int region"), std::string::npos);
+}
+
+// Total area of a mesh's polygons (Newell: right for non-convex ones).
+double MeshArea(const PolygonMesh& mesh) {
+  double area = 0;
+  for (const auto& face : mesh.faces) {
+    std::vector<Eigen::Vector3d> loop;
+    for (int v : face) loop.push_back(mesh.vertices[v]);
+    area += 0.5 * NewellNormal(loop).norm();
+  }
+  return area;
+}
+
+// --triangulate is for readers that take triangles or fan-triangulate
+// polygons (wrong for the L's non-convex face): Debian's meshio reads the
+// triangles, and they cover exactly the faces' area.
+TEST(ReconstructCli, TriangulatedMeshReadsRightInMeshio) {
+  if (std::system("/usr/bin/python3 -c 'import meshio' 2>/dev/null") != 0) {
+    GTEST_SKIP() << "Debian's python3-meshio is not installed "
+                    "(scripts/install-deps installs it)";
+  }
+  TempDir dir;
+  const std::string prefix = dir / "L";
+  ASSERT_EQ(RunCli("synth " + Quote(DataDir() + "/L_prism.scene.json") +
+                   " -o " + Quote(prefix))
+                .status,
+            0);
+  for (const char* flag : {"", " --triangulate"}) {
+    const std::string out = dir / (std::string(*flag ? "t" : "p") + ".off");
+    const auto result = RunCli("reconstruct " + Quote(prefix + ".depth.png") +
+                               " -o " + Quote(out) + flag);
+    ASSERT_EQ(result.status, 0) << result.output;
+  }
+  const PolygonMesh polygons = ReadMesh(dir / "p.off");
+  const PolygonMesh triangles = ReadMesh(dir / "t.off");
+  for (const auto& face : triangles.faces) ASSERT_EQ(face.size(), 3u);
+  EXPECT_GT(triangles.faces.size(), polygons.faces.size());
+  const std::string script = dir / "area.py";
+  ::rangebrep::testing::WriteText(
+      script,
+      "import sys, meshio, numpy as np\n"
+      "m = meshio.read(sys.argv[1])\n"
+      "area = 0.0\n"
+      "for block in m.cells:\n"
+      "    assert block.type == 'triangle', block.type\n"
+      "    p = m.points[block.data]\n"
+      "    area += 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], "
+      "p[:, 2] - p[:, 0]), axis=1).sum()\n"
+      "print('%.12g' % area)\n");
+  FILE* pipe = popen(("/usr/bin/python3 " + Quote(script) + " " +
+                      Quote(dir / "t.off") + " 2>&1")
+                         .c_str(),
+                     "r");
+  ASSERT_NE(pipe, nullptr);
+  char buffer[256] = {0};
+  const size_t n = fread(buffer, 1, sizeof buffer - 1, pipe);
+  pclose(pipe);
+  const double area = std::atof(std::string(buffer, n).c_str());
+  EXPECT_NEAR(area, MeshArea(polygons), 1e-9 * MeshArea(polygons)) << buffer;
 }
 
 TEST(ReconstructCli, BadInputExitsTwoAndWritesNothing) {

@@ -67,10 +67,14 @@ struct BRep {
 
 // One polygon per face without holes; a face with holes is cut into simple
 // convex polygons along edges between its own vertices, so every OFF reader
-// gets it right. Outward (towards the sensor) orientation. face_of_polygon,
-// if given, receives the B-rep face of each polygon.
+// gets it right. With triangulate, every face is cut into triangles (exact
+// constrained triangulation, holes respected) for readers that take only
+// triangles or fan-triangulate polygons (wrong for a non-convex face).
+// Outward (towards the sensor) orientation. face_of_polygon, if given,
+// receives the B-rep face of each polygon.
 PolygonMesh BRepToMesh(const BRep& brep,
-                       std::vector<int>* face_of_polygon = nullptr);
+                       std::vector<int>* face_of_polygon = nullptr,
+                       bool triangulate = false);
 
 // The mesh checked as a CGAL Surface_mesh: every polygon added (no
 // non-manifold or misoriented edge), valid, each polygon's vertices on its
@@ -82,7 +86,7 @@ std::string CheckBRepMesh(const BRep& brep, const PolygonMesh& mesh,
 // ny nz d, the face's index, region, pixels) and an edge element (vertex1,
 // vertex2, kind: 0 convex, 1 concave, 2 jump, 3 border; face_left, face_right).
 // Coordinates with 17 significant digits.
-std::string BRepToPly(const BRep& brep);
+std::string BRepToPly(const BRep& brep, bool triangulate = false);
 
 // The B-rep as the text of the thesis's Table 1.1: "N surfaces", then per
 // face "on surface k, there are altogether n vertices." and its outer loop

@@ -44,6 +44,7 @@ void RegisterReconstruct(CLI::App& app) {
     std::string thesis_table;
     std::string labels;
     std::string debug;
+    bool triangulate = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -57,6 +58,9 @@ void RegisterReconstruct(CLI::App& app) {
                   "the B-rep as a polygon mesh, .off or .ply (camera frame)");
   sub->add_option("--json", args->json,
                   "the B-rep as JSON: vertices (exact too), faces, edges");
+  sub->add_flag("--triangulate", args->triangulate,
+                "write every face as triangles (exact constrained "
+                "triangulation), for readers that take only triangles");
   sub->add_option("--thesis-table", args->thesis_table,
                   "the B-rep as the text of the thesis's Table 1.1");
   sub->add_option("--labels", args->labels,
@@ -91,7 +95,8 @@ void RegisterReconstruct(CLI::App& app) {
       throw Failure(input.depth_path + ": no planar face found");
     }
     std::vector<int> face_of_polygon;
-    const PolygonMesh mesh = BRepToMesh(brep, &face_of_polygon);
+    const PolygonMesh mesh =
+        BRepToMesh(brep, &face_of_polygon, args->triangulate);
     const std::string problem = CheckBRepMesh(brep, mesh, face_of_polygon);
     if (!problem.empty()) {
       throw Failure(input.depth_path +
@@ -104,7 +109,7 @@ void RegisterReconstruct(CLI::App& app) {
     try {
       if (!args->output.empty()) {
         WriteFileAtomic(args->output, EndsWith(args->output, ".ply")
-                                          ? BRepToPly(brep)
+                                          ? BRepToPly(brep, args->triangulate)
                                           : MeshToOffText(mesh));
         written.push_back(args->output);
       }

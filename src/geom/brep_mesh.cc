@@ -56,13 +56,14 @@ void MarkNesting(Cdt* cdt) {
   }
 }
 
-// A face with holes as simple polygons: its constrained Delaunay
-// triangulation (in the image, where the face is a plane's one-to-one
-// picture), triangles merged again across their shared edges while both
-// ends stay convex (Hertel and Mehlhorn), so the cuts are edges between the
-// face's own exact vertices. CCW seen from the sensor, as its loops.
-std::vector<std::vector<int>> SplitAtHoles(const BRep& brep,
-                                           const BRepFace& face) {
+// A face as triangles: its constrained Delaunay triangulation (in the
+// image, where the face is a plane's one-to-one picture; holes respected),
+// and with merge the triangles joined again across their shared edges while
+// both ends stay convex (Hertel and Mehlhorn): simple convex polygons cut
+// along edges between the face's own exact vertices. CCW seen from the
+// sensor, as its loops.
+std::vector<std::vector<int>> SplitFace(const BRep& brep, const BRepFace& face,
+                                        bool merge) {
   Cdt cdt;
   std::vector<const BRepLoop*> loops = {&face.outer};
   for (const BRepLoop& hole : face.holes) loops.push_back(&hole);
@@ -116,6 +117,7 @@ std::vector<std::vector<int>> SplitAtHoles(const BRep& brep,
     while (merged_into[p] != p) p = merged_into[p];
     return p;
   };
+  if (!merge) diagonals.clear();
   for (const auto& [a, b] : diagonals) {
     const int p = find(owner[{a, b}]), q = find(owner[{b, a}]);
     if (p == q) continue;
@@ -152,7 +154,8 @@ std::vector<std::vector<int>> SplitAtHoles(const BRep& brep,
 
 }  // namespace
 
-PolygonMesh BRepToMesh(const BRep& brep, std::vector<int>* face_of_polygon) {
+PolygonMesh BRepToMesh(const BRep& brep, std::vector<int>* face_of_polygon,
+                       bool triangulate) {
   PolygonMesh mesh;
   for (const BRepVertex& v : brep.vertices)
     mesh.vertices.push_back(v.point_cam);
@@ -160,7 +163,9 @@ PolygonMesh BRepToMesh(const BRep& brep, std::vector<int>* face_of_polygon) {
   for (size_t f = 0; f < brep.faces.size(); ++f) {
     const BRepFace& face = brep.faces[f];
     std::vector<std::vector<int>> pieces = {face.outer.vertices};
-    if (!face.holes.empty()) pieces = SplitAtHoles(brep, face);
+    if (triangulate || !face.holes.empty()) {
+      pieces = SplitFace(brep, face, /*merge=*/!triangulate);
+    }
     for (std::vector<int>& piece : pieces) {
       mesh.faces.push_back(std::move(piece));
       if (face_of_polygon != nullptr) {
