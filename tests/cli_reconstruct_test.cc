@@ -41,7 +41,7 @@ TEST(ReconstructCli, WritesOffPlyJsonAndLabels) {
       RunCli("reconstruct " + Quote(prefix + ".depth.png") + " -o " +
              Quote(dir / "box.off") + " --json " + Quote(dir / "box.json") +
              " --thesis-table " + Quote(dir / "box.txt") + " --labels " +
-             Quote(dir / "labels.png"));
+             Quote(dir / "labels.png") + " --debug " + Quote(dir / "debug"));
   ASSERT_EQ(result.status, 0) << result.output;
   EXPECT_TRUE(std::regex_search(
       result.output, std::regex(R"(: 3 faces, 9 edges, 7 vertices;)")))
@@ -72,6 +72,9 @@ TEST(ReconstructCli, WritesOffPlyJsonAndLabels) {
   EXPECT_EQ(convex, 3);
   EXPECT_EQ(jump, 6);
   EXPECT_TRUE(std::filesystem::exists(dir / "labels.png"));
+  for (const char* name : {"regions.png", "brep_edges.png", "vertices.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / "debug" / name)) << name;
+  }
   // The thesis's Table 1.1: three surfaces of four vertices each.
   const std::string table = ReadText(dir / "box.txt");
   EXPECT_EQ(table.rfind("3 surfaces\n", 0), 0u) << table;

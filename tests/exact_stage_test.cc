@@ -159,6 +159,19 @@ TEST(ExactStage, BoxGivesItsSevenVisibleCornersExactly) {
     EXPECT_EQ(face.outer.vertices.size(), 4u);
     EXPECT_TRUE(face.holes.empty());
   }
+  // The thesis's vertex classes: each face's four corners are valid, I
+  // where its pixels reach them (not at the acute far corners of the
+  // narrow left face); the other candidates are dropped as outside, inside
+  // or on an edge.
+  int valid_one = 0, valid_two = 0;
+  for (const auto& face : result.faces) {
+    for (const CandidateVertex& c : face.vertices) {
+      valid_one += c.kind == VertexClass::kValidI;
+      valid_two += c.kind == VertexClass::kValidII;
+    }
+  }
+  EXPECT_EQ(valid_one + valid_two, 12);
+  EXPECT_GE(valid_one, 10);
 }
 
 TEST(ExactStage, OrthographicBoxToo) {

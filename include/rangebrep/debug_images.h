@@ -6,6 +6,7 @@
 #include <string>
 
 #include "rangebrep/point_grid.h"
+#include "rangebrep/reconstruction.h"
 #include "rangebrep/segmentation.h"
 
 namespace rangebrep {
@@ -15,6 +16,14 @@ namespace rangebrep {
 // regions_seeded.png, regions_shrunk.png, regions.png.
 void WriteSegmentationDebug(const std::string& dir, const PointGrid& grid,
                             const SegmentationResult& result);
+
+// The segmentation's pictures and the exact stage's: brep_edges.png (the
+// B-rep's edges over the regions: convex red, concave blue, jump yellow,
+// border grey) and vertices.png (every face's candidate vertices by the
+// thesis's classes, 3.2.8: valid I green, valid II cyan, on an edge yellow,
+// inside blue, outside red).
+void WriteReconstructionDebug(const std::string& dir, const PointGrid& grid,
+                              const ReconstructionResult& result);
 
 }  // namespace rangebrep
 

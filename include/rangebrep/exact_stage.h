@@ -78,7 +78,24 @@ struct ExactStageOptions {
   // most pixels fix it, each other moves along its normal, by at most
   // max(snap_rms_factor * its fit's rms, snap_px footprints).
   double snap_rms_factor = 3.0;
+  // A boundary corner is valid I when a pixel of the face lies within this
+  // many pixels of it.
+  double corner_reach_px = 3.0;
   void Check() const;  // throws std::invalid_argument naming the field
+};
+
+// The thesis's five classes of candidate vertices (3.2.8), for the
+// vertices of a face's arrangement: a corner of the kept boundary that the
+// face's pixels reach (valid I) or that only the cells' support gives
+// (valid II: the region stops short of it, e.g. beside a jump); a vertex
+// where a boundary goes straight on (on an edge); one inside the face or
+// outside it (dropped).
+enum class VertexClass { kValidI, kOutside, kInside, kOnEdge, kValidII };
+const char* VertexClassName(VertexClass c);
+
+struct CandidateVertex {
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+  VertexClass kind = VertexClass::kOutside;
 };
 
 struct ExactStageResult {
@@ -90,6 +107,7 @@ struct ExactStageResult {
     int candidate_lines = 0;
     int cells = 0;
     int kept_cells = 0;
+    std::vector<CandidateVertex> vertices;  // of its arrangement, classed
   };
   int snapped_planes = 0;  // planes moved to meet a cluster's point
   std::vector<FaceReport> faces;

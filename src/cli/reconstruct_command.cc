@@ -127,7 +127,7 @@ void RegisterReconstruct(CLI::App& app) {
         written.push_back(args->labels);
       }
       if (!args->debug.empty()) {
-        WriteSegmentationDebug(args->debug, grid, result.segmentation);
+        WriteReconstructionDebug(args->debug, grid, result);
       }
     } catch (...) {
       for (const std::string& path : written) {

@@ -12,6 +12,22 @@
 
 namespace rangebrep {
 
+const char* VertexClassName(VertexClass c) {
+  switch (c) {
+    case VertexClass::kValidI:
+      return "valid I";
+    case VertexClass::kOutside:
+      return "outside";
+    case VertexClass::kInside:
+      return "inside";
+    case VertexClass::kOnEdge:
+      return "on an edge";
+    case VertexClass::kValidII:
+      return "valid II";
+  }
+  return "?";
+}
+
 void ExactStageInput::Check() const {
   camera.Check();
   if (width <= 0 || height <= 0 || width != camera.width ||
@@ -67,6 +83,9 @@ void ExactStageOptions::Check() const {
   }
   if (!(snap_rms_factor >= 0 && snap_rms_factor <= 100)) {
     throw std::invalid_argument("exact stage: snap_rms_factor not in [0, 100]");
+  }
+  if (!(corner_reach_px >= 0 && corner_reach_px <= 100)) {
+    throw std::invalid_argument("exact stage: corner_reach_px not in [0, 100]");
   }
   if (!(snap_px >= 0 && snap_px <= 100)) {
     throw std::invalid_argument("exact stage: snap_px not in [0, 100]");
@@ -314,6 +333,7 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
     report.candidate_lines = static_cast<int>(lines.per_face[f].size());
     report.cells = arrangement.cells;
     report.kept_cells = arrangement.kept_cells;
+    report.vertices = arrangement.vertices;
     for (const ImageFace& component : arrangement.components) {
       assembler.AddFace(static_cast<int>(f), component);
     }

@@ -112,6 +112,7 @@ struct FaceArrangement {
   std::vector<ImageFace> components;
   int cells = 0;
   int kept_cells = 0;
+  std::vector<CandidateVertex> vertices;
 };
 
 // Each face's pixel bounding box (inclusive; u1 < 0 for none), in one pass

@@ -148,6 +148,64 @@ ImageLoop ReadLoop(Arrangement::Ccb_halfedge_const_circulator first) {
   return loop;
 }
 
+// Whether a pixel of label lies within reach pixels of uv.
+bool Reaches(const ExactStageInput& input, int label, const Eigen::Vector2d& uv,
+             double reach) {
+  const int u0 = std::max(0, static_cast<int>(std::floor(uv.x() - reach)));
+  const int u1 =
+      std::min(input.width - 1, static_cast<int>(std::ceil(uv.x() + reach)));
+  const int v0 = std::max(0, static_cast<int>(std::floor(uv.y() - reach)));
+  const int v1 =
+      std::min(input.height - 1, static_cast<int>(std::ceil(uv.y() + reach)));
+  for (int v = v0; v <= v1; ++v) {
+    for (int u = u0; u <= u1; ++u) {
+      if (input.labels[static_cast<size_t>(v) * input.width + u] == label &&
+          (Eigen::Vector2d(u, v) - uv).norm() <= reach) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// The thesis's vertex classes (3.2.8) for every vertex of the decided
+// arrangement, before the union's inner edges go.
+void ClassifyVertices(const ExactStageInput& input, int label,
+                      const ExactStageOptions& options, const Arrangement& arr,
+                      std::vector<CandidateVertex>* out) {
+  out->clear();
+  for (auto vertex = arr.vertices_begin(); vertex != arr.vertices_end();
+       ++vertex) {
+    bool kept = false, dropped = false;
+    std::vector<int> boundary_lines;
+    auto edge = vertex->incident_halfedges();
+    do {
+      const int here = edge->face()->data();
+      kept |= here == 1;
+      dropped |= here != 1;
+      if (here != edge->twin()->face()->data()) {
+        boundary_lines.push_back(EdgeLine(edge));
+      }
+    } while (++edge != vertex->incident_halfedges());
+    CandidateVertex candidate;
+    candidate.uv = {CGAL::to_double(vertex->point().x()),
+                    CGAL::to_double(vertex->point().y())};
+    if (boundary_lines.empty()) {
+      candidate.kind =
+          kept && !dropped ? VertexClass::kInside : VertexClass::kOutside;
+    } else if (boundary_lines.size() == 2 &&
+               boundary_lines[0] == boundary_lines[1]) {
+      candidate.kind = VertexClass::kOnEdge;
+    } else {
+      candidate.kind =
+          Reaches(input, label, candidate.uv, options.corner_reach_px)
+              ? VertexClass::kValidI
+              : VertexClass::kValidII;
+    }
+    out->push_back(candidate);
+  }
+}
+
 // Arranges the face within rect; false if a kept cell reaches a side of
 // rect that is not the image border (the rectangle was too small).
 bool ArrangeIn(const ExactStageInput& input, int face,
@@ -211,6 +269,7 @@ bool ArrangeIn(const ExactStageInput& input, int face,
   for (auto cell = arr.faces_begin(); cell != arr.faces_end(); ++cell) {
     out->kept_cells += cell->data() == 1;
   }
+  ClassifyVertices(input, label, options, arr, &out->vertices);
   // The union of the kept cells: drop every edge with the same state on
   // both sides.
   std::vector<Arrangement::Halfedge_handle> inner;

@@ -165,4 +165,42 @@ void WriteSegmentationDebug(const std::string& dir, const PointGrid& grid,
   Write(folder, "regions.png", Labels(grid, seg.labels));
 }
 
+void WriteReconstructionDebug(const std::string& dir, const PointGrid& grid,
+                              const ReconstructionResult& result) {
+  WriteSegmentationDebug(dir, grid, result.segmentation);
+  const std::filesystem::path folder(dir);
+  const BRep& brep = result.exact.brep;
+  Rgb edges = Labels(grid, result.segmentation.segmentation.labels);
+  for (const BRepEdge& e : brep.edges) {
+    static constexpr uint8_t kColour[4][3] = {
+        {255, 40, 40}, {60, 90, 255}, {255, 230, 0}, {150, 150, 150}};
+    DrawSegment(edges, brep.vertices[e.v0].uv, brep.vertices[e.v1].uv,
+                kColour[static_cast<int>(e.kind)]);
+  }
+  Write(folder, "brep_edges.png", edges);
+
+  Rgb vertices = DepthPicture(grid);
+  for (const BRepEdge& e : brep.edges) {
+    static constexpr uint8_t kWhite[3] = {255, 255, 255};
+    DrawSegment(vertices, brep.vertices[e.v0].uv, brep.vertices[e.v1].uv,
+                kWhite);
+  }
+  static constexpr uint8_t kClass[5][3] = {
+      {0, 220, 0}, {255, 0, 0}, {40, 80, 255}, {255, 230, 0}, {0, 230, 230}};
+  for (const ExactStageResult::FaceReport& face : result.exact.faces) {
+    for (const CandidateVertex& c : face.vertices) {
+      const uint8_t* colour = kClass[static_cast<int>(c.kind)];
+      const int u0 = static_cast<int>(std::lround(c.uv.x()));
+      const int v0 = static_cast<int>(std::lround(c.uv.y()));
+      for (int v = v0 - 1; v <= v0 + 1; ++v) {
+        for (int u = u0 - 1; u <= u0 + 1; ++u) {
+          if (u < 0 || v < 0 || u >= grid.width || v >= grid.height) continue;
+          vertices.Set(v * grid.width + u, colour[0], colour[1], colour[2]);
+        }
+      }
+    }
+  }
+  Write(folder, "vertices.png", vertices);
+}
+
 }  // namespace rangebrep
