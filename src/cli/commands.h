@@ -5,15 +5,30 @@
 #define RANGEBREP_CLI_COMMANDS_H_
 
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "rangebrep/io.h"
 
 namespace rangebrep::cli {
 
-void RegisterInfo(CLI::App& app);   // info_command.cc
-void RegisterSynth(CLI::App& app);  // synth_command.cc
-void RegisterEval(CLI::App& app);   // eval_command.cc
-void RegisterSegment(CLI::App& app);  // segment_command.cc
-void RegisterSegcomp(CLI::App& app);  // segcomp_command.cc
+void RegisterInfo(CLI::App& app);         // info_command.cc
+void RegisterSynth(CLI::App& app);        // synth_command.cc
+void RegisterEval(CLI::App& app);         // eval_command.cc
+void RegisterSegment(CLI::App& app);      // segment_command.cc
+void RegisterSegcomp(CLI::App& app);      // segcomp_command.cc
 void RegisterReconstruct(CLI::App& app);  // reconstruct_command.cc
+
+// Shared by the commands that read one range image (common.cc): INPUT,
+// --camera and --mask.
+void AddDepthInputOptions(CLI::App* sub, std::string* input,
+                          DepthInputOptions* read);
+// Throws InputError naming path when its folder does not exist ("" passes):
+// refuse unwritable outputs before the work, not after half of it.
+void CheckOutputFolder(const std::string& path);
+// Removes the files already written when a later output fails, so the
+// outputs of one run are all or nothing.
+void RemoveWritten(const std::vector<std::string>& written);
 
 }  // namespace rangebrep::cli
 

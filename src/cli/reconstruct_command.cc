@@ -24,15 +24,6 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-void CheckFolder(const std::string& path) {
-  if (path.empty()) return;
-  const std::filesystem::path folder =
-      std::filesystem::absolute(path).parent_path();
-  if (!std::filesystem::is_directory(folder)) {
-    throw InputError(path, "its folder does not exist");
-  }
-}
-
 }  // namespace
 
 void RegisterReconstruct(CLI::App& app) {
@@ -49,11 +40,7 @@ void RegisterReconstruct(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
       "reconstruct", "The exact B-rep of the visible faces of a range image");
-  sub->add_option("INPUT", args->input,
-                  "NAME.depth.png|.pgm|.tif (camera beside it) or ABW .range")
-      ->required();
-  sub->add_option("--camera", args->read.camera_path, "camera JSON");
-  sub->add_option("--mask", args->read.mask_path, "region-of-interest mask");
+  AddDepthInputOptions(sub, &args->input, &args->read);
   sub->add_option("-o,--output", args->output,
                   "the B-rep as a polygon mesh, .off or .ply (camera frame)");
   sub->add_option("--json", args->json,
@@ -80,7 +67,7 @@ void RegisterReconstruct(CLI::App& app) {
     }
     for (const std::string* path :
          {&args->output, &args->json, &args->thesis_table, &args->labels}) {
-      CheckFolder(*path);
+      CheckOutputFolder(*path);
     }
     const DepthInput input = ReadDepthInput(args->input, args->read);
     const PointGrid grid = MakePointGrid(input.image, input.camera);
@@ -130,10 +117,7 @@ void RegisterReconstruct(CLI::App& app) {
         WriteReconstructionDebug(args->debug, grid, result);
       }
     } catch (...) {
-      for (const std::string& path : written) {
-        std::error_code ec;
-        std::filesystem::remove(path, ec);
-      }
+      RemoveWritten(written);
       throw;
     }
     std::printf(

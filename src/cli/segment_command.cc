@@ -26,11 +26,7 @@ void RegisterSegment(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
       "segment", "Planar regions of a range image as a label image");
-  sub->add_option("INPUT", args->input,
-                  "NAME.depth.png|.pgm|.tif (camera beside it) or ABW .range")
-      ->required();
-  sub->add_option("--camera", args->read.camera_path, "camera JSON");
-  sub->add_option("--mask", args->read.mask_path, "region-of-interest mask");
+  AddDepthInputOptions(sub, &args->input, &args->read);
   sub->add_option("--labels", args->labels,
                   "region labels, 16-bit PNG (0 = unlabelled)");
   sub->add_option("--ms-seg", args->ms_seg,
@@ -44,14 +40,8 @@ void RegisterSegment(CLI::App& app) {
       throw std::invalid_argument(
           "segment: give --labels, --ms-seg or --debug");
     }
-    // Refuse unwritable outputs before the work, not after half of it.
     for (const std::string* path : {&args->labels, &args->ms_seg}) {
-      if (path->empty()) continue;
-      const std::filesystem::path folder =
-          std::filesystem::absolute(*path).parent_path();
-      if (!std::filesystem::is_directory(folder)) {
-        throw InputError(*path, "its folder does not exist");
-      }
+      CheckOutputFolder(*path);
     }
     const DepthInput input = ReadDepthInput(args->input, args->read);
     const PointGrid grid = MakePointGrid(input.image, input.camera);
@@ -94,10 +84,7 @@ void RegisterSegment(CLI::App& app) {
         WriteSegmentationDebug(args->debug, grid, result);
       }
     } catch (...) {
-      for (const std::string& path : written) {
-        std::error_code ec;
-        std::filesystem::remove(path, ec);
-      }
+      RemoveWritten(written);
       throw;
     }
     std::printf("%s: %d regions, %zu jump lines (depth noise %.3g), %.1f ms\n",
