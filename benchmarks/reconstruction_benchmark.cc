@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "bench_util.h"
 #include "rangebrep/io.h"
 #include "rangebrep/point_grid.h"
 #include "rangebrep/reconstruction.h"
@@ -22,19 +23,6 @@
 
 namespace rangebrep {
 namespace {
-
-PointGrid GridOf(const SynthResult& synth) {
-  RangeImage image;
-  image.width = synth.camera.width;
-  image.height = synth.camera.height;
-  image.raw.assign(synth.depth_raw.begin(), synth.depth_raw.end());
-  image.valid.resize(image.raw.size());
-  for (size_t i = 0; i < image.raw.size(); ++i) {
-    image.valid[i] = image.raw[i] != 0;
-  }
-  image.raw_step = 1;
-  return MakePointGrid(image, synth.camera);
-}
 
 // 0: ABW image 1 (nullptr without ../shared), 1: the demo scene.
 const PointGrid* Input(int which) {
@@ -51,8 +39,8 @@ const PointGrid* Input(int which) {
           std::make_unique<PointGrid>(MakePointGrid(input.image, input.camera));
     }
   } else {
-    grid = std::make_unique<PointGrid>(
-        GridOf(RenderScene(ReadSceneJson(root + "/data/demo.scene.json"))));
+    grid = std::make_unique<PointGrid>(GridOfSynth(
+        RenderScene(ReadSceneJson(root + "/data/demo.scene.json"))));
   }
   return (grids[which] = std::move(grid)).get();
 }
@@ -70,7 +58,7 @@ PointGrid DemoAtWidth(int width) {
   c.fx *= s;
   c.fy *= s;
   c.pixel_size /= s;
-  return GridOf(RenderScene(scene));
+  return GridOfSynth(RenderScene(scene));
 }
 
 // n boxes in a grid on a floor slab, seen by the demo scene's camera.
@@ -91,7 +79,7 @@ PointGrid Boxes(int n) {
     scene.objects.push_back(TransformPolyhedron(
         MakeBox(Eigen::Vector3d(0.5, 0.5, 0.4) * step), turn, at));
   }
-  return GridOf(RenderScene(scene));
+  return GridOfSynth(RenderScene(scene));
 }
 
 void Quiet() {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "bench_util.h"
 #include "rangebrep/despeckle.h"
 #include "rangebrep/io.h"
 #include "rangebrep/point_grid.h"
@@ -34,18 +35,8 @@ const PointGrid* Input(int which) {
       grids[0] =
           std::make_unique<PointGrid>(MakePointGrid(input.image, input.camera));
     } else {
-      const SynthResult synth =
-          RenderScene(ReadSceneJson(root + "/data/two_on_floor.scene.json"));
-      RangeImage image;
-      image.width = synth.camera.width;
-      image.height = synth.camera.height;
-      image.raw.assign(synth.depth_raw.begin(), synth.depth_raw.end());
-      image.valid.resize(image.raw.size());
-      for (size_t i = 0; i < image.raw.size(); ++i) {
-        image.valid[i] = image.raw[i] != 0;
-      }
-      grids[1] =
-          std::make_unique<PointGrid>(MakePointGrid(image, synth.camera));
+      grids[1] = std::make_unique<PointGrid>(GridOfSynth(
+          RenderScene(ReadSceneJson(root + "/data/two_on_floor.scene.json"))));
     }
   }
   return grids[which].get();
