@@ -1,5 +1,7 @@
 // Speckle pixels (FindSpeckle) back into the regions around them.
 #include <array>
+#include <cstdint>
+#include <cstring>
 #include <utility>
 
 #include "rangebrep/segment.h"
@@ -11,7 +13,17 @@ void FillSpeckle(const std::vector<uint8_t>& speckle, int passes,
   const int w = segmentation->width, h = segmentation->height;
   std::vector<int>& labels = segmentation->labels;
   std::vector<int> open;  // speckle pixels still unlabelled
-  for (int i = 0; i < w * h; ++i) {
+  const int n = w * h;
+  for (int i = 0; i < n; ++i) {
+    // Eight at a time: speckle is rare.
+    if ((i & 7) == 0 && i + 8 <= n) {
+      uint64_t word;
+      std::memcpy(&word, &speckle[i], sizeof word);
+      if (word == 0) {
+        i += 7;
+        continue;
+      }
+    }
     if (speckle[i] && labels[i] == 0) open.push_back(i);
   }
   std::vector<std::pair<int, int>> joins;
