@@ -167,6 +167,33 @@ TEST(RoofEdges, CreaseIsARoofAndJumpsAreNot) {
   }
 }
 
+TEST(RoofEdges, OnlyWhereAskedTheSameAsEverywhere) {
+  // The tent and step of the test above; roofs asked for at scattered
+  // pixels and in a block that takes the crest.
+  const Camera c = Ortho(70, 20);
+  const PointGrid g = Grid(c, [](int u, int) {
+    if (u >= 50) return 300.0;
+    return 100.0 + std::abs(u - 30.0);
+  });
+  const JumpEdgeMap jumps = DetectJumpEdges(g);
+  NormalOptions normal_options;
+  normal_options.window = 5;
+  const NormalMap normals = EstimateNormals(g, jumps, normal_options);
+  const RoofEdgeMap all = DetectRoofEdges(normals, jumps, 5);
+  std::vector<uint8_t> where(70 * 20, 0);
+  for (size_t i = 0; i < where.size(); i += 37) where[i] = 1;
+  for (int v = 5; v < 12; ++v) {
+    for (int u = 25; u < 53; ++u) where[v * 70 + u] = 1;
+  }
+  const RoofEdgeMap some = DetectRoofEdges(normals, jumps, 5, {}, where);
+  for (size_t i = 0; i < where.size(); ++i) {
+    const bool asked = where[i] != 0;
+    EXPECT_EQ(some.is_roof[i], asked ? all.is_roof[i] : 0) << i;
+    EXPECT_EQ(some.is_roof_raw[i], asked ? all.is_roof_raw[i] : 0) << i;
+    EXPECT_EQ(some.magnitude_deg[i], asked ? all.magnitude_deg[i] : 0.0f) << i;
+  }
+}
+
 TEST(EdgeOptions, CheckRefusesNonsense) {
   JumpEdgeOptions jumps;
   jumps.slope_ratio = 0.5;

@@ -93,6 +93,11 @@ struct RoofEdgeOptions {
   // figure 3.7).
   int jump_clearance = 1;
   void Check() const;
+  // How far (in rows and columns) a pixel's roof test reads normals.
+  int Reach(int normal_window) const {
+    return radius > 0 ? radius
+                      : (normal_window / 2 > 1 ? normal_window / 2 : 1);
+  }
 };
 
 struct RoofEdgeMap {
@@ -106,6 +111,11 @@ struct RoofEdgeMap {
 RoofEdgeMap DetectRoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
                             int normal_window,
                             const RoofEdgeOptions& options = {});
+// The same only at the pixels where where (of the image's size) is 1, all
+// else 0: normals are read only within options.Reach(normal_window) of them.
+RoofEdgeMap DetectRoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
+                            int normal_window, const RoofEdgeOptions& options,
+                            const std::vector<uint8_t>& where);
 
 }  // namespace rangebrep
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "rangebrep/edges.h"
@@ -87,6 +88,19 @@ struct SurfaceScale {
 // ones left pixels unlabelled.
 Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
                             const std::vector<SurfaceScale>& scales,
+                            const RegionOptions& options = {});
+
+// Scale k of the coarse-to-fine scales, made when the regions come to it.
+// Its maps are read only where needed is 1 (the usable pixels the regions
+// of the coarser scales leave uncovered; every usable one for k = 0), so
+// they need be computed only there. The scale must live until
+// SegmentRegions returns.
+using ScaleMaker = std::function<const SurfaceScale&(
+    int k, const std::vector<uint8_t>& needed)>;
+
+// The same with scale_count scales made by make, in order.
+Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
+                            int scale_count, const ScaleMaker& make,
                             const RegionOptions& options = {});
 
 // Speckle pixels (FindSpeckle: wrong depths, missing data for the edge maps

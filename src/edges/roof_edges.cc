@@ -127,6 +127,16 @@ RANGEBREP_SIMD_CLONES void DecideRow(const float* __restrict across,
   }
 }
 
+// Zero where where is 0 (where, raw: 0 or 1), in a loop that vectorises.
+RANGEBREP_SIMD_CLONES void KeepWhere(const uint8_t* __restrict where, int n,
+                                     uint8_t* __restrict raw,
+                                     float* __restrict magnitude) {
+  for (int u = 0; u < n; ++u) {
+    raw[u] &= where[u];
+    magnitude[u] = where[u] ? magnitude[u] : 0.0f;
+  }
+}
+
 }  // namespace
 
 void RoofEdgeOptions::Check() const {
@@ -141,14 +151,35 @@ void RoofEdgeOptions::Check() const {
   }
 }
 
-RoofEdgeMap DetectRoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
-                            int normal_window, const RoofEdgeOptions& options) {
+namespace {
+
+// Columns [lo, hi) of a row holding every pixel of where in it: gaps of
+// fewer than kGap columns are taken along, each piece is fed to visit.
+template <typename Visit>
+void ForPieces(const uint8_t* where, int w, Visit&& visit) {
+  constexpr int kGap = 32;
+  for (int lo = edges_internal::NextSet(where, 0, w); lo < w;) {
+    int hi = lo + 1;
+    for (;;) {
+      const int limit = std::min(w, hi + kGap);
+      const int next = edges_internal::NextSet(where, hi, limit);
+      if (next >= limit) break;
+      hi = next + 1;
+    }
+    visit(lo, hi);
+    lo = edges_internal::NextSet(where, hi, w);
+  }
+}
+
+// DetectRoofEdges, everywhere (where == nullptr) or only where where is 1.
+RoofEdgeMap RoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
+                      int normal_window, const RoofEdgeOptions& options,
+                      const uint8_t* where) {
   options.Check();
   const int w = normals.width, h = normals.height;
   // The windows of normals r apart on either side do not overlap, so at the
   // crest they see the two faces whole.
-  const int r =
-      options.radius > 0 ? options.radius : std::max(1, normal_window / 2);
+  const int r = options.Reach(normal_window);
   const int rd = std::max(1, static_cast<int>(std::lround(r / std::sqrt(2.0))));
   const int offsets[4][2] = {{r, 0}, {0, r}, {rd, rd}, {rd, -rd}};
   RoofEdgeMap map;
@@ -166,10 +197,10 @@ RoofEdgeMap DetectRoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "packed");
   const float* normal = normals.normal_cam.data()->data();
   // Rows of normal components (0 where there is none) with r empty columns
-  // either side, and the same for has_normal, for a ring of the 2 r + 1
-  // rows a row's comparisons reach (empty beyond the image). For pixels
-  // whose eight neighbours all have normals (most) the comparisons are then
-  // a row at a time in loops that vectorise.
+  // either side, and the same for has_normal, for a ring of the 2 r + 1 rows a
+  // row's comparisons reach (empty beyond the image). For pixels whose eight
+  // neighbours all have normals (most) the comparisons are then a row at a time
+  // in loops that vectorise.
   const int padded = w + 2 * r, ring_rows = 2 * r + 1;
   std::vector<float> components(static_cast<size_t>(ring_rows) * 3 * padded);
   std::vector<float> presence(static_cast<size_t>(ring_rows) * padded);
@@ -187,34 +218,66 @@ RoofEdgeMap DetectRoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
     const size_t first = static_cast<size_t>(vv) * w;
     SplitRow(normal + 3 * first, has + first, w, r, padded, x, present);
   };
-  for (int vv = -r; vv < r; ++vv) load_row(vv);
+  // With where, only the rows within r of a row that has a pixel of it are
+  // loaded, and only those rows compared.
+  std::vector<uint8_t> asked(h, 1), in_reach(h, 1);
+  if (where != nullptr) {
+    for (int v = 0; v < h; ++v) {
+      asked[v] =
+          edges_internal::NextSet(where + static_cast<size_t>(v) * w, 0, w) < w;
+    }
+    for (int v = 0; v < h; ++v) {
+      in_reach[v] = 0;
+      for (int k = std::max(0, v - r); k <= std::min(h - 1, v + r); ++k) {
+        in_reach[v] |= asked[k];
+      }
+    }
+  }
+  auto load = [&](int vv) {
+    if (vv < 0 || vv >= h || in_reach[vv]) load_row(vv);
+  };
+  for (int vv = -r; vv < r; ++vv) load(vv);
   std::vector<float> row_dot(w), across(w);
   for (int v = 0; v < h; ++v) {
-    load_row(v + r);
+    load(v + r);
+    if (!asked[v]) continue;
     // Across the pixel when both sides have normals, else against it (the
     // ring's empty rows and columns have none).
-    const float* centre = &components[slot(v) * 3 * padded + r];
-    for (int k = 0; k < 4; ++k) {
-      const int du = offsets[k][0], dv = offsets[k][1];
-      const size_t a = slot(v - dv) * 3 * padded + r - du;
-      const size_t b = slot(v + dv) * 3 * padded + r + du;
-      const float* pa = &presence[slot(v - dv) * padded + r - du];
-      const float* pb = &presence[slot(v + dv) * padded + r + du];
-      (k == 0 ? MinDotAcross<true>
-              : MinDotAcross<false>)(&components[a], &components[b], centre, pa,
-                                     pb, padded, w, across.data());
+    const size_t first = static_cast<size_t>(v) * w;
+    // Columns [lo, hi) of the row (each pixel on its own).
+    auto compare = [&](int lo, int hi) {
+      const float* centre = &components[slot(v) * 3 * padded + r + lo];
+      for (int k = 0; k < 4; ++k) {
+        const int du = offsets[k][0], dv = offsets[k][1];
+        const size_t a = slot(v - dv) * 3 * padded + r - du + lo;
+        const size_t b = slot(v + dv) * 3 * padded + r + du + lo;
+        const float* pa = &presence[slot(v - dv) * padded + r - du + lo];
+        const float* pb = &presence[slot(v + dv) * padded + r + du + lo];
+        (k == 0 ? MinDotAcross<true>
+                : MinDotAcross<false>)(&components[a], &components[b], centre,
+                                       pa, pb, padded, hi - lo,
+                                       across.data() + lo);
+      }
+      float* dot_row = row_dot.data() + lo;
+      uint8_t* raw = &map.is_roof_raw[first + lo];
+      DecideRow(across.data() + lo, has + first + lo, cos_threshold, hi - lo,
+                dot_row, raw);
+      float* magnitude = &map.magnitude_deg[first + lo];
+      AcosDegreesRow(dot_row, hi - lo, magnitude);
+      if (where != nullptr) {
+        KeepWhere(where + first + lo, hi - lo, raw, magnitude);
+      }
+    };
+    if (where == nullptr) {
+      compare(0, w);
+    } else {
+      ForPieces(where + first, w, compare);
     }
-    float* dot_row = row_dot.data();
-    uint8_t* raw = &map.is_roof_raw[static_cast<size_t>(v) * w];
-    const uint8_t* has_row = has + static_cast<size_t>(v) * w;
-    DecideRow(across.data(), has_row, cos_threshold, w, dot_row, raw);
-    float* magnitude = &map.magnitude_deg[static_cast<size_t>(v) * w];
-    AcosDegreesRow(dot_row, w, magnitude);
   }
 
   // A jump pixel within the clearance means the normal discontinuity is the
-  // jump's own (background behind an object), not a roof. The jump map
-  // dilated by the clearance, a row at a time: rows, then columns.
+  // jump's own (background behind an object), not a roof. The jump map dilated
+  // by the clearance, a row at a time: rows, then columns.
   const int c = options.jump_clearance;
   std::vector<uint8_t> column_any(w + 2 * c, 0);  // c zeros either side
   std::vector<uint8_t> near(w);
@@ -235,6 +298,23 @@ RoofEdgeMap DetectRoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
     for (int u = 0; u < w; ++u) roof[u] = raw[u] & !near[u];
   }
   return map;
+}
+
+}  // namespace
+
+RoofEdgeMap DetectRoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
+                            int normal_window, const RoofEdgeOptions& options) {
+  return RoofEdges(normals, jumps, normal_window, options, nullptr);
+}
+
+RoofEdgeMap DetectRoofEdges(const NormalMap& normals, const JumpEdgeMap& jumps,
+                            int normal_window, const RoofEdgeOptions& options,
+                            const std::vector<uint8_t>& where) {
+  if (where.size() != normals.has_normal.size()) {
+    throw std::invalid_argument(
+        "roof edges: the mask must be of the normal map's size");
+  }
+  return RoofEdges(normals, jumps, normal_window, options, where.data());
 }
 
 }  // namespace rangebrep

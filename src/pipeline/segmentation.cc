@@ -1,8 +1,10 @@
 #include "rangebrep/segmentation.h"
 
 #include <chrono>
+#include <cstdint>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 namespace rangebrep {
 namespace {
@@ -61,18 +63,31 @@ SegmentationResult SegmentPointGrid(const PointGrid& input_grid,
   std::vector<NormalMap> normals =
       EstimateNormals(grid, r.jumps, options.normals, options.normal_windows);
   r.timings.normals_ms = clock.LapMs();
-  for (size_t k = 0; k < normals.size(); ++k) {
-    SurfaceScale scale;
+  // The roof edges of each scale when the regions come to it: the
+  // coarsest whole (the debug pictures show it), the finer ones only where
+  // the coarser scales' regions leave pixels uncovered (near edges, small
+  // faces), a few percent of the image.
+  const int scale_count = static_cast<int>(normals.size());
+  r.scales.resize(scale_count);  // never reallocated: make returns into it
+  double roofs_ms = 0.0;
+  auto make = [&](int k,
+                  const std::vector<uint8_t>& needed) -> const SurfaceScale& {
+    Stopwatch watch;
+    SurfaceScale& scale = r.scales[k];
     scale.window = options.normal_windows[k];
     scale.normals = std::move(normals[k]);
-    scale.roofs =
-        DetectRoofEdges(scale.normals, r.jumps, scale.window, options.roofs);
-    r.scales.push_back(std::move(scale));
-  }
-  r.timings.roofs_ms = clock.LapMs();
-  r.segmentation = SegmentRegions(grid, r.jumps, r.scales, options.regions);
+    scale.roofs = k == 0 ? DetectRoofEdges(scale.normals, r.jumps, scale.window,
+                                           options.roofs)
+                         : DetectRoofEdges(scale.normals, r.jumps, scale.window,
+                                           options.roofs, needed);
+    roofs_ms += watch.LapMs();
+    return scale;
+  };
+  r.segmentation =
+      SegmentRegions(grid, r.jumps, scale_count, make, options.regions);
   FillSpeckle(r.speckle, options.speckle_fill_passes, &r.segmentation);
-  r.timings.regions_ms = clock.LapMs();
+  r.timings.roofs_ms = roofs_ms;
+  r.timings.regions_ms = clock.LapMs() - roofs_ms;
   r.adjacency = FindAdjacency(grid, r.jumps, r.segmentation, options.adjacency);
   r.timings.adjacency_ms = clock.LapMs();
   r.jump_lines_all = DetectJumpLines(r.jumps, options.hough);

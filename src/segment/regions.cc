@@ -173,6 +173,36 @@ std::vector<int> Shrink(const std::vector<int>& labels, int w, int h) {
   return out;
 }
 
+// out[i] = whether pixel i is usable and unlabelled (restrict, so the byte
+// stores do not stop the loop vectorising).
+void UsableFree(const uint8_t* __restrict bits, const int* __restrict labels,
+                int n, uint8_t* __restrict out) {
+  for (int i = 0; i < n; ++i) {
+    out[i] = ((bits[i] & kUsable) != 0) & (labels[i] == 0);
+  }
+}
+
+// kOpen in bits[i] exactly where pixel i is usable and unlabelled.
+void OpenUsableFree(const int* __restrict labels, int n,
+                    uint8_t* __restrict bits) {
+  for (int i = 0; i < n; ++i) {
+    const int open = ((bits[i] & kUsable) != 0) & (labels[i] == 0);
+    bits[i] = static_cast<uint8_t>((bits[i] & ~kOpen) | open * kOpen);
+  }
+}
+
+// The same, only where the pixel has a normal and is no roof edge.
+void OpenSmoothFree(const int* __restrict labels,
+                    const uint8_t* __restrict has_normal,
+                    const uint8_t* __restrict is_roof, int n,
+                    uint8_t* __restrict bits) {
+  for (int i = 0; i < n; ++i) {
+    const int open = ((bits[i] & kUsable) != 0) & (labels[i] == 0) &
+                     (has_normal[i] != 0) & (is_roof[i] == 0);
+    bits[i] = static_cast<uint8_t>((bits[i] & ~kOpen) | open * kOpen);
+  }
+}
+
 // Part of a list of pixels.
 struct PixelRange {
   const int* first;
@@ -388,6 +418,14 @@ class Segmenter {
         seed_pixels_(n_),
         growth_(grid) {}
 
+  // The usable pixels no region has grown over: where the next scale's
+  // maps are read.
+  std::vector<uint8_t> Uncovered() const {
+    std::vector<uint8_t> needed(n_);
+    UsableFree(bits_.data(), grown_.data(), n_, needed.data());
+    return needed;
+  }
+
   // Seeds regions where the regions so far, grown, leave pixels uncovered
   // (narrow faces have no normal at a coarse scale).
   void SeedScale(const SurfaceScale& scale, bool first_scale) {
@@ -472,22 +510,10 @@ class Segmenter {
   // Opens the usable pixels no region has grown over, those with a normal
   // and no roof edge only where has_normal and is_roof are given.
   void OpenFree(const uint8_t* has_normal, const uint8_t* is_roof) {
-    // Local pointers, so that the byte stores do not force reloads and the
-    // loops vectorise.
-    uint8_t* bits = bits_.data();
-    const int* grown = grown_.data();
-    const int n = n_;
     if (has_normal == nullptr) {
-      for (int i = 0; i < n; ++i) {
-        const int open = ((bits[i] & kUsable) != 0) & (grown[i] == 0);
-        bits[i] = static_cast<uint8_t>((bits[i] & ~kOpen) | open * kOpen);
-      }
-      return;
-    }
-    for (int i = 0; i < n; ++i) {
-      const int open = ((bits[i] & kUsable) != 0) & (grown[i] == 0) &
-                       (has_normal[i] != 0) & (is_roof[i] == 0);
-      bits[i] = static_cast<uint8_t>((bits[i] & ~kOpen) | open * kOpen);
+      OpenUsableFree(grown_.data(), n_, bits_.data());
+    } else {
+      OpenSmoothFree(grown_.data(), has_normal, is_roof, n_, bits_.data());
     }
   }
 
@@ -742,12 +768,23 @@ void RegionOptions::Check() const {
 Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
                             const std::vector<SurfaceScale>& scales,
                             const RegionOptions& options) {
+  return SegmentRegions(
+      grid, jumps, static_cast<int>(scales.size()),
+      [&](int k, const std::vector<uint8_t>&) -> const SurfaceScale& {
+        return scales[k];
+      },
+      options);
+}
+
+Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
+                            int scale_count, const ScaleMaker& make,
+                            const RegionOptions& options) {
   options.Check();
   // Coarse to fine: each scale seeds regions where the regions so far leave
   // pixels uncovered; each plane is fitted to its seed pixels.
   Segmenter segmenter(grid, jumps, options);
-  for (const SurfaceScale& scale : scales) {
-    segmenter.SeedScale(scale, &scale == &scales.front());
+  for (int k = 0; k < scale_count; ++k) {
+    segmenter.SeedScale(make(k, segmenter.Uncovered()), k == 0);
   }
   segmenter.SeedLeftovers();
   return segmenter.Finish();
