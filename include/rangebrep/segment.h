@@ -91,10 +91,10 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
                             const RegionOptions& options = {});
 
 // Scale k of the coarse-to-fine scales, made when the regions come to it.
-// Its maps are read only where needed is 1 (the usable pixels the regions
-// of the coarser scales leave uncovered; every usable one for k = 0), so
-// they need be computed only there. The scale must live until
-// SegmentRegions returns.
+// For k > 0 its maps are read only where needed is 1 (the usable pixels the
+// regions of the coarser scales leave uncovered), so they need be computed
+// only there; for k = 0 needed is empty and every usable pixel is read. The
+// scale must live until SegmentRegions returns.
 using ScaleMaker = std::function<const SurfaceScale&(
     int k, const std::vector<uint8_t>& needed)>;
 

@@ -784,7 +784,10 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
   // pixels uncovered; each plane is fitted to its seed pixels.
   Segmenter segmenter(grid, jumps, options);
   for (int k = 0; k < scale_count; ++k) {
-    segmenter.SeedScale(make(k, segmenter.Uncovered()), k == 0);
+    // (Before the first scale every usable pixel is uncovered.)
+    const std::vector<uint8_t> needed =
+        k == 0 ? std::vector<uint8_t>() : segmenter.Uncovered();
+    segmenter.SeedScale(make(k, needed), k == 0);
   }
   segmenter.SeedLeftovers();
   return segmenter.Finish();
