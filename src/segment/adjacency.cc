@@ -79,8 +79,12 @@ std::vector<RegionAdjacency> FindAdjacency(const PointGrid& grid,
     // stops at its first step: skipped whole.
     if (v + 1 < h) {
       for (; u + kBlock < w; u += kBlock) {
-        if (!OneLabel(row + u, row + u + w)) {
-          for (int k = 0; k < kBlock; ++k) pixel(u + k, v);
+        if (OneLabel(row + u, row + u + w)) continue;
+        for (int k = u; k < u + kBlock; ++k) {
+          // Unlabelled, or inside a region: no walk finds anything.
+          const int a = row[k];
+          if (a <= 0 || (row[k + 1] == a && row[k + w] == a)) continue;
+          pixel(k, v);
         }
       }
     }
