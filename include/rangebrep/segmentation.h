@@ -43,7 +43,10 @@ struct SegmentationTimings {
 struct SegmentationResult {
   std::vector<uint8_t> speckle;  // 1 = a depth that fit no neighbour
   JumpEdgeMap jumps;
-  std::vector<SurfaceScale> scales;  // coarse to fine
+  // Coarse to fine. The finer scales' roof edges are computed only where
+  // the coarser scales' regions left usable pixels uncovered (the only
+  // pixels the regions read them at), 0 elsewhere.
+  std::vector<SurfaceScale> scales;
   Segmentation segmentation;
   std::vector<RegionAdjacency> adjacency;
   std::vector<JumpLine> jump_lines_all;  // every Hough line
