@@ -45,7 +45,10 @@ struct SegmentationResult {
   std::vector<uint8_t> speckle;  // 1 = a depth that fit no neighbour
   JumpEdgeMap jumps;
   std::vector<uint8_t> data_border;  // 1 = valid pixel beside missing data
-  std::vector<SurfaceScale> scales;  // coarse to fine
+  // Coarse to fine. The finer scales' roof edges are computed only where
+  // the coarser scales' regions left usable pixels uncovered (the only
+  // pixels the regions read them at), 0 elsewhere.
+  std::vector<SurfaceScale> scales;
   Segmentation segmentation;
   std::vector<RegionAdjacency> adjacency;
   std::vector<JumpLine> jump_lines_all;  // every Hough line
