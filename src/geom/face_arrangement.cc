@@ -224,10 +224,16 @@ bool ArrangeIn(const ExactStageInput& input, int face,
         side, side.supporting_line() == frame.supporting_line() ? kBorderLine[k]
                                                                 : -1);
   }
+  // Lines are cut a little outside rect, so their ends are not on its sides
+  // (an end exactly on a side is a degenerate event the sweep settles with
+  // exact numbers); the stubs outside lie in the unbounded face and go with
+  // the inner edges below.
+  const Rect wider(rect.min() - Kernel::Vector_2(2, 2),
+                   rect.max() + Kernel::Vector_2(2, 2));
   const std::vector<int>& face_lines = lines.per_face[face];
   for (int id : face_lines) {
     if (lines.lines[id].kind == LineKind::kBorder) continue;
-    const auto cut = CGAL::intersection(rect, lines.lines[id].line);
+    const auto cut = CGAL::intersection(wider, lines.lines[id].line);
     if (!cut) continue;
     if (const Segment2* s = boost::get<Segment2>(&*cut)) {
       if (!s->is_degenerate()) segments.emplace_back(*s, id);
