@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "rangebrep/io.h"
+#include "rangebrep/point_grid.h"
+#include "rangebrep/segment.h"
 
 namespace rangebrep::cli {
 
@@ -23,6 +25,13 @@ void RegisterReconstruct(CLI::App& app);  // reconstruct_command.cc
 // --camera and --mask.
 void AddDepthInputOptions(CLI::App* sub, std::string* input,
                           DepthInputOptions* read);
+// Reads INPUT and its camera and back-projects it; InputError when no pixel
+// is usable. depth_path receives the depth file's path.
+PointGrid ReadUsableGrid(const std::string& input,
+                         const DepthInputOptions& read,
+                         std::string* depth_path);
+// The region labels as a 16-bit PNG (Failure if there are too many).
+void WriteLabelPng(const std::string& path, const Segmentation& segmentation);
 // Throws InputError naming path when its folder does not exist ("" passes):
 // refuse unwritable outputs before the work, not after half of it.
 void CheckOutputFolder(const std::string& path);

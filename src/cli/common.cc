@@ -15,6 +15,28 @@ void AddDepthInputOptions(CLI::App* sub, std::string* input,
   sub->add_option("--mask", read->mask_path, "region-of-interest mask");
 }
 
+PointGrid ReadUsableGrid(const std::string& input,
+                         const DepthInputOptions& read,
+                         std::string* depth_path) {
+  const DepthInput depth = ReadDepthInput(input, read);
+  *depth_path = depth.depth_path;
+  PointGrid grid = MakePointGrid(depth.image, depth.camera);
+  if (grid.CountValid() == 0) {
+    throw InputError(depth.depth_path,
+                     "no usable pixel (every depth is missing, masked out "
+                     "or not in front of the camera)");
+  }
+  return grid;
+}
+
+void WriteLabelPng(const std::string& path, const Segmentation& seg) {
+  if (seg.regions.size() > 65535) {
+    throw Failure("too many regions for a 16-bit label image");
+  }
+  const std::vector<uint16_t> pixels(seg.labels.begin(), seg.labels.end());
+  WritePng16(path, seg.width, seg.height, pixels);
+}
+
 void CheckOutputFolder(const std::string& path) {
   if (path.empty()) return;
   const std::filesystem::path folder =

@@ -69,24 +69,19 @@ void RegisterReconstruct(CLI::App& app) {
          {&args->output, &args->json, &args->thesis_table, &args->labels}) {
       CheckOutputFolder(*path);
     }
-    const DepthInput input = ReadDepthInput(args->input, args->read);
-    const PointGrid grid = MakePointGrid(input.image, input.camera);
-    if (grid.CountValid() == 0) {
-      throw InputError(input.depth_path,
-                       "no usable pixel (every depth is missing, masked out "
-                       "or not in front of the camera)");
-    }
+    std::string depth_path;
+    const PointGrid grid = ReadUsableGrid(args->input, args->read, &depth_path);
     const ReconstructionResult result = Reconstruct(grid);
     const BRep& brep = result.exact.brep;
     if (brep.faces.empty()) {
-      throw Failure(input.depth_path + ": no planar face found");
+      throw Failure(depth_path + ": no planar face found");
     }
     std::vector<int> face_of_polygon;
     const PolygonMesh mesh =
         BRepToMesh(brep, &face_of_polygon, args->triangulate);
     const std::string problem = CheckBRepMesh(brep, mesh, face_of_polygon);
     if (!problem.empty()) {
-      throw Failure(input.depth_path +
+      throw Failure(depth_path +
                     ": the B-rep's mesh fails its check: " + problem);
     }
     const Segmentation& seg = result.segmentation.segmentation;
@@ -109,8 +104,7 @@ void RegisterReconstruct(CLI::App& app) {
         written.push_back(args->thesis_table);
       }
       if (!args->labels.empty()) {
-        std::vector<uint16_t> pixels(seg.labels.begin(), seg.labels.end());
-        WritePng16(args->labels, seg.width, seg.height, pixels);
+        WriteLabelPng(args->labels, seg);
         written.push_back(args->labels);
       }
       if (!args->debug.empty()) {
@@ -123,7 +117,7 @@ void RegisterReconstruct(CLI::App& app) {
     std::printf(
         "%s: %zu faces, %zu edges, %zu vertices; segmentation %.1f ms, exact "
         "stage %.1f ms\n",
-        input.depth_path.c_str(), brep.faces.size(), brep.edges.size(),
+        depth_path.c_str(), brep.faces.size(), brep.edges.size(),
         brep.vertices.size(), result.segmentation.timings.TotalMs(),
         result.exact.milliseconds);
   });

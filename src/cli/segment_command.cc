@@ -43,18 +43,12 @@ void RegisterSegment(CLI::App& app) {
     for (const std::string* path : {&args->labels, &args->ms_seg}) {
       CheckOutputFolder(*path);
     }
-    const DepthInput input = ReadDepthInput(args->input, args->read);
-    const PointGrid grid = MakePointGrid(input.image, input.camera);
-    if (grid.CountValid() == 0) {
-      throw InputError(input.depth_path,
-                       "no usable pixel (every depth is missing, masked out "
-                       "or not in front of the camera)");
-    }
+    std::string depth_path;
+    const PointGrid grid = ReadUsableGrid(args->input, args->read, &depth_path);
     const SegmentationResult result = SegmentPointGrid(grid);
     const Segmentation& seg = result.segmentation;
     const int regions = static_cast<int>(seg.regions.size());
-    if (regions == 0)
-      throw Failure(input.depth_path + ": no planar region found");
+    if (regions == 0) throw Failure(depth_path + ": no planar region found");
     if (!args->ms_seg.empty() && regions > 245) {
       throw Failure("segment: " + std::to_string(regions) +
                     " regions do not fit an 8-bit .ms-seg (at most 245)");
@@ -67,8 +61,7 @@ void RegisterSegment(CLI::App& app) {
     std::vector<std::string> written;
     try {
       if (!args->labels.empty()) {
-        std::vector<uint16_t> pixels(seg.labels.begin(), seg.labels.end());
-        WritePng16(args->labels, seg.width, seg.height, pixels);
+        WriteLabelPng(args->labels, seg);
         written.push_back(args->labels);
       }
       if (!args->ms_seg.empty()) {
@@ -88,7 +81,7 @@ void RegisterSegment(CLI::App& app) {
       throw;
     }
     std::printf("%s: %d regions, %zu jump lines (depth noise %.3g), %.1f ms\n",
-                input.depth_path.c_str(), regions, result.jump_lines.size(),
+                depth_path.c_str(), regions, result.jump_lines.size(),
                 result.jumps.noise_sigma, result.timings.TotalMs());
   });
 }
