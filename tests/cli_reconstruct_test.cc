@@ -2,6 +2,7 @@
 // back, and its refusals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -71,7 +72,10 @@ TEST(ReconstructCli, WritesOffPlyJsonAndLabels) {
   }
   EXPECT_EQ(convex, 3);
   EXPECT_EQ(jump, 6);
-  EXPECT_TRUE(std::filesystem::exists(dir / "labels.png"));
+  // The label image is the B-rep's faces rendered back: face index + 1.
+  const LabelImage labels = ReadLabelImage(dir / "labels.png");
+  EXPECT_EQ(*std::max_element(labels.labels.begin(), labels.labels.end()), 3);
+  EXPECT_EQ(Evaluate(dir / "labels.png", prefix).hoover.correct, 3);
   for (const char* name : {"regions.png", "brep_edges.png", "vertices.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.path() / "debug" / name)) << name;
   }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "rangebrep/camera.h"
 #include "rangebrep/mesh.h"
 
 namespace rangebrep {
@@ -93,6 +94,10 @@ std::string BRepToPly(const BRep& brep, bool triangulate = false);
 // "in counter-clockwise order" as (x y z) triples (camera frame, 3
 // decimals), then each hole's loop, clockwise.
 std::string BRepToThesisTable(const BRep& brep);
+
+// Which B-rep face each pixel sees (face index + 1, 0 = none): the faces
+// rendered with the camera, front faces only, holes respected.
+std::vector<int> RenderBRepLabels(const BRep& brep, const Camera& camera);
 
 // The JSON B-rep: vertices (xyz, exact, uv), faces (plane, region, pixels,
 // outer and hole loops as vertex and edge indices), edges (vertices, kind,

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "rangebrep/render.h"
+
 namespace rangebrep {
 namespace {
 
@@ -97,6 +99,25 @@ std::string BRepToThesisTable(const BRep& brep) {
     }
   }
   return out;
+}
+
+std::vector<int> RenderBRepLabels(const BRep& brep, const Camera& camera) {
+  std::vector<RenderFace> faces;
+  for (const BRepFace& face : brep.faces) {
+    RenderFace render;
+    std::vector<const BRepLoop*> loops = {&face.outer};
+    for (const BRepLoop& hole : face.holes) loops.push_back(&hole);
+    for (const BRepLoop* loop : loops) {
+      std::vector<Eigen::Vector3d> points;
+      for (int v : loop->vertices) points.push_back(brep.vertices[v].point_cam);
+      render.loops.push_back(std::move(points));
+    }
+    faces.push_back(std::move(render));
+  }
+  const RenderResult rendered = RenderFaces(faces, camera);
+  std::vector<int> labels(rendered.face.size());
+  for (size_t i = 0; i < labels.size(); ++i) labels[i] = rendered.face[i] + 1;
+  return labels;
 }
 
 std::string BRepToJson(const BRep& brep, int indent) {

@@ -51,7 +51,8 @@ void RegisterReconstruct(CLI::App& app) {
   sub->add_option("--thesis-table", args->thesis_table,
                   "the B-rep as the text of the thesis's Table 1.1");
   sub->add_option("--labels", args->labels,
-                  "region labels, 16-bit PNG (0 = unlabelled)");
+                  "the B-rep's faces rendered back: 16-bit PNG, face index + "
+                  "1 (0 = none)");
   sub->add_option("--debug", args->debug,
                   "write a PNG of every intermediate map into this folder");
   sub->callback([args] {
@@ -73,6 +74,9 @@ void RegisterReconstruct(CLI::App& app) {
     const PointGrid grid = ReadUsableGrid(args->input, args->read, &depth_path);
     const ReconstructionResult result = Reconstruct(grid);
     const BRep& brep = result.exact.brep;
+    if (brep.faces.size() > 65535) {
+      throw Failure(depth_path + ": too many faces for a 16-bit label image");
+    }
     if (brep.faces.empty()) {
       throw Failure(depth_path + ": no planar face found");
     }
@@ -84,7 +88,6 @@ void RegisterReconstruct(CLI::App& app) {
       throw Failure(depth_path +
                     ": the B-rep's mesh fails its check: " + problem);
     }
-    const Segmentation& seg = result.segmentation.segmentation;
     // Each file is written whole (temporary file, rename); if a later one
     // fails, the earlier ones are removed again.
     std::vector<std::string> written;
@@ -104,7 +107,9 @@ void RegisterReconstruct(CLI::App& app) {
         written.push_back(args->thesis_table);
       }
       if (!args->labels.empty()) {
-        WriteLabelPng(args->labels, seg);
+        const std::vector<int> faces = RenderBRepLabels(brep, grid.camera);
+        WritePng16(args->labels, grid.width, grid.height,
+                   std::vector<uint16_t>(faces.begin(), faces.end()));
         written.push_back(args->labels);
       }
       if (!args->debug.empty()) {
