@@ -172,6 +172,33 @@ TEST(ExactStage, BoxGivesItsSevenVisibleCornersExactly) {
   }
   EXPECT_EQ(valid_one + valid_two, 12);
   EXPECT_GE(valid_one, 10);
+  // Each of the three roof lines passed "compare"; its supported extent
+  // lies on its edge and, for the long edges, covers most of it (the border
+  // samples stop a few pixels short where a face narrows).
+  ASSERT_EQ(result.roof_lines.size(), 3u);
+  for (const auto& roof : result.roof_lines) {
+    int on_an_edge = 0;
+    for (const BRepEdge& e : brep.edges) {
+      if (e.kind != EdgeKind::kConvexRoof) continue;
+      const Eigen::Vector2d p = brep.vertices[e.v0].uv;
+      const Eigen::Vector2d q = brep.vertices[e.v1].uv;
+      const Eigen::Vector2d along = (q - p).normalized();
+      auto off = [&](const Eigen::Vector2d& x) {
+        const Eigen::Vector2d d = x - p;
+        return std::abs(d.x() * along.y() - d.y() * along.x());
+      };
+      const double t0 = (roof.start_uv - p).dot(along);
+      const double t1 = (roof.end_uv - p).dot(along);
+      const double length = (q - p).norm();
+      if (off(roof.start_uv) > 1.0 || off(roof.end_uv) > 1.0 ||
+          std::min(t0, t1) < -1.0 || std::max(t0, t1) > length + 1.0) {
+        continue;
+      }
+      ++on_an_edge;
+      if (length > 20) EXPECT_GT(std::abs(t1 - t0), 0.8 * length);
+    }
+    EXPECT_EQ(on_an_edge, 1) << roof.label_a << "-" << roof.label_b;
+  }
 }
 
 TEST(ExactStage, OrthographicBoxToo) {

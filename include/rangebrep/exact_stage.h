@@ -110,6 +110,16 @@ struct ExactStageResult {
     std::vector<CandidateVertex> vertices;  // of its arrangement, classed
   };
   int snapped_planes = 0;  // planes moved to meet a cluster's point
+  // Every roof line that passed "compare", with the stretch of it the two
+  // regions' border supports (thesis 3.2.7).
+  struct RoofLine {
+    int label_a = 0;
+    int label_b = 0;
+    Eigen::Vector3d line_uv = Eigen::Vector3d::Zero();  // a u + b v + c = 0
+    Eigen::Vector2d start_uv = Eigen::Vector2d::Zero();
+    Eigen::Vector2d end_uv = Eigen::Vector2d::Zero();
+  };
+  std::vector<RoofLine> roof_lines;
   std::vector<FaceReport> faces;
   double milliseconds = 0.0;
 };

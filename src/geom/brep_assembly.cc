@@ -323,6 +323,15 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
   result.snapped_planes = SnapPlaneClusters(input, options, &planes);
   CandidateLines lines = MakeCandidateLines(input, planes, camera, options);
   SnapJumpLines(input, options, &lines);
+  for (const CandidateLine& line : lines.lines) {
+    if (line.kind != LineKind::kRoof) continue;
+    result.roof_lines.push_back(
+        {input.faces[line.face_a].label, input.faces[line.face_b].label,
+         Eigen::Vector3d(CGAL::to_double(line.line.a()),
+                         CGAL::to_double(line.line.b()),
+                         CGAL::to_double(line.line.c())),
+         line.extent[0], line.extent[1]});
+  }
   Assembler assembler(input, camera, planes, lines);
   const std::vector<PixelBox> boxes = FaceBoxes(input);
   for (size_t f = 0; f < input.faces.size(); ++f) {

@@ -73,6 +73,9 @@ struct CandidateLine {
   int face_a = -1;  // roof: the two faces (indices into input.faces)
   int face_b = -1;
   int jump = -1;  // jump: index into input.jump_lines, -1 for a border fit
+  // Roof: where the regions' border supports it ("compare"), image points.
+  std::array<Eigen::Vector2d, 2> extent = {Eigen::Vector2d::Zero(),
+                                           Eigen::Vector2d::Zero()};
 };
 
 struct CandidateLines {

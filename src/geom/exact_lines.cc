@@ -118,16 +118,29 @@ BorderSamples FindBorderSamples(const ExactStageInput& input, int max_gap) {
 // Thesis 3.2.7 "compare": a roof line is kept where the two regions'
 // border runs along it, which a line of two nearly parallel planes, or of
 // regions that meet at a jump, does not.
+// The supported extent, when given, is where the near samples project onto
+// the line (their extreme ones).
 bool BorderFollows(const Line2& line,
                    const std::vector<Eigen::Vector2d>& border,
-                   const ExactStageOptions& options) {
+                   const ExactStageOptions& options,
+                   std::array<Eigen::Vector2d, 2>* extent = nullptr) {
   const double a = CGAL::to_double(line.a()), b = CGAL::to_double(line.b());
   const double c = CGAL::to_double(line.c());
   const double norm = std::hypot(a, b);
+  const Eigen::Vector2d normal(a / norm, b / norm),
+      along(-normal.y(), normal.x());
   int near = 0;
+  double t_min = HUGE_VAL, t_max = -HUGE_VAL;
   for (const Eigen::Vector2d& p : border) {
-    near +=
-        std::abs(a * p.x() + b * p.y() + c) <= options.roof_support_px * norm;
+    const double distance = normal.dot(p) + c / norm;
+    if (std::abs(distance) > options.roof_support_px) continue;
+    ++near;
+    t_min = std::min(t_min, along.dot(p));
+    t_max = std::max(t_max, along.dot(p));
+  }
+  if (extent != nullptr && near > 0) {
+    const Eigen::Vector2d foot = -(c / norm) * normal;  // nearest the origin
+    *extent = {foot + t_min * along, foot + t_max * along};
   }
   return near > 0 && near >= options.min_roof_support * border.size();
 }
@@ -206,12 +219,14 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
     Line2 line;
     if (!camera.RoofLine(planes[a->second], planes[b->second], &line)) continue;
     const auto samples = border.find({adjacency.label_a, adjacency.label_b});
+    std::array<Eigen::Vector2d, 2> extent;
     if (samples == border.end() ||
-        !BorderFollows(line, samples->second, options)) {
+        !BorderFollows(line, samples->second, options, &extent)) {
       continue;
     }
     const int id = static_cast<int>(out.lines.size());
     out.lines.push_back({line, LineKind::kRoof, a->second, b->second});
+    out.lines.back().extent = extent;
     AddUnique(out.lines, id, &out.per_face[a->second]);
     AddUnique(out.lines, id, &out.per_face[b->second]);
   }
