@@ -68,6 +68,9 @@ struct ExactStageOptions {
   // line fitted to it when it has at least this many samples, all within
   // roof_support_px of the line (0 = never).
   int min_border_line_samples = 10;
+  // A candidate line farther than this from every border pixel of a face,
+  // not crossing it, is left out of that face's arrangement (0 = keep all).
+  double line_reach_px = 8.0;
   // Where a roof line ends at the outline, each of its two faces has its
   // own jump line there; when they cut the roof line within snap_px of each
   // other (and near both lines' ends), both are turned about their other

@@ -81,6 +81,9 @@ void ExactStageOptions::Check() const {
   if (min_border_line_samples < 0) {
     throw std::invalid_argument("exact stage: min_border_line_samples < 0");
   }
+  if (!(line_reach_px >= 0)) {
+    throw std::invalid_argument("exact stage: line_reach_px < 0");
+  }
   if (!(snap_rms_factor >= 0 && snap_rms_factor <= 100)) {
     throw std::invalid_argument("exact stage: snap_rms_factor not in [0, 100]");
   }

@@ -184,6 +184,60 @@ void AddUnique(const std::vector<CandidateLine>& lines, int id,
 
 }  // namespace
 
+namespace {
+
+// A line that passes farther than options.line_reach_px from every border
+// pixel of a face, without crossing it, can only split cells outside the
+// face: it is dropped from that face's arrangement (fewer lines, a smaller
+// sweep).
+void DropFarLines(const ExactStageInput& input,
+                  const ExactStageOptions& options, CandidateLines* lines) {
+  if (options.line_reach_px <= 0) return;
+  const int w = input.width, h = input.height;
+  std::map<int, std::vector<Eigen::Vector2d>> border;  // label -> pixels
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const int l = input.labels[v * w + u];
+      if (l <= 0) continue;
+      const bool edge = u == 0 || v == 0 || u + 1 == w || v + 1 == h ||
+                        input.labels[v * w + u - 1] != l ||
+                        input.labels[v * w + u + 1] != l ||
+                        input.labels[(v - 1) * w + u] != l ||
+                        input.labels[(v + 1) * w + u] != l;
+      if (edge) border[l].emplace_back(u, v);
+    }
+  }
+  for (size_t f = 0; f < input.faces.size(); ++f) {
+    const std::vector<Eigen::Vector2d>& pixels = border[input.faces[f].label];
+    std::vector<int> kept;
+    for (int id : lines->per_face[f]) {
+      const Line2& line = lines->lines[id].line;
+      bool keep = lines->lines[id].kind == LineKind::kBorder;
+      if (!keep) {
+        const double a = CGAL::to_double(line.a()),
+                     b = CGAL::to_double(line.b()),
+                     c = CGAL::to_double(line.c());
+        const double norm = std::hypot(a, b);
+        bool below = false, above = false;
+        for (const Eigen::Vector2d& p : pixels) {
+          const double d = (a * p.x() + b * p.y() + c) / norm;
+          if (std::abs(d) <= options.line_reach_px || (d < 0 && above) ||
+              (d > 0 && below)) {
+            keep = true;
+            break;
+          }
+          below |= d < 0;
+          above |= d > 0;
+        }
+      }
+      if (keep) kept.push_back(id);
+    }
+    lines->per_face[f] = std::move(kept);
+  }
+}
+
+}  // namespace
+
 CandidateLines MakeCandidateLines(const ExactStageInput& input,
                                   const std::vector<ExactPlane>& planes,
                                   const ExactCamera& camera,
@@ -272,6 +326,7 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
     AddUnique(out.lines, id, &out.per_face[a->second]);
     AddUnique(out.lines, id, &out.per_face[b->second]);
   }
+  DropFarLines(input, options, &out);
   return out;
 }
 
