@@ -336,16 +336,16 @@ FaceArrangement ArrangeFace(const ExactStageInput& input, int face,
                    Point2(input.width - 0.5, input.height - 0.5));
   // First within the face's bounding box and a margin (most cells of the
   // arrangement of the whole image are far from the face), then, if the
-  // face reaches the margin, in the whole image.
-  const int margin =
-      std::max(8, std::max(box.u1 - box.u0, box.v1 - box.v0) / 4);
-  const Rect near(Point2(std::max(box.u0 - margin, 0) - 0.5,
-                         std::max(box.v0 - margin, 0) - 0.5),
-                  Point2(std::min(box.u1 + margin, input.width - 1) + 0.5,
-                         std::min(box.v1 + margin, input.height - 1) + 0.5));
-  if (!ArrangeIn(input, face, lines, options, near, image, &out)) {
-    ArrangeIn(input, face, lines, options, image, image, &out);
+  // face reaches the margin, within a wider one, then in the whole image.
+  const int size = std::max(box.u1 - box.u0, box.v1 - box.v0);
+  for (const int margin : {std::max(8, size / 4), std::max(24, size)}) {
+    const Rect near(Point2(std::max(box.u0 - margin, 0) - 0.5,
+                           std::max(box.v0 - margin, 0) - 0.5),
+                    Point2(std::min(box.u1 + margin, input.width - 1) + 0.5,
+                           std::min(box.v1 + margin, input.height - 1) + 0.5));
+    if (ArrangeIn(input, face, lines, options, near, image, &out)) return out;
   }
+  ArrangeIn(input, face, lines, options, image, image, &out);
   return out;
 }
 
