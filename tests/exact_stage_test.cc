@@ -115,23 +115,10 @@ void ExpectValid(const ExactScene& scene, const ExactStageResult& result) {
     }
   }
   // Rendered back, the B-rep's faces are the true faces.
-  std::vector<RenderFace> render;
-  for (const BRepFace& face : brep.faces) {
-    RenderFace r;
-    std::vector<const BRepLoop*> loops = {&face.outer};
-    for (const BRepLoop& hole : face.holes) loops.push_back(&hole);
-    for (const BRepLoop* loop : loops) {
-      std::vector<Eigen::Vector3d> points;
-      for (int v : loop->vertices) points.push_back(brep.vertices[v].point_cam);
-      r.loops.push_back(points);
-    }
-    render.push_back(r);
-  }
-  const RenderResult back = RenderFaces(render, in.camera);
+  const std::vector<int> back = RenderBRepLabels(brep, in.camera);
   int same = 0, total = 0;
   for (size_t i = 0; i < in.labels.size(); ++i) {
-    const int label =
-        back.face[i] < 0 ? 0 : brep.faces[back.face[i]].region_label;
+    const int label = back[i] == 0 ? 0 : brep.faces[back[i] - 1].region_label;
     if (in.labels[i] == 0 && label == 0) continue;
     ++total;
     same += label == in.labels[i];
