@@ -111,6 +111,10 @@ struct ExactStageResult {
     int cells = 0;
     int kept_cells = 0;
     std::vector<CandidateVertex> vertices;  // of its arrangement, classed
+    // Kept components left out of the B-rep because a corner of theirs is
+    // not in front of the camera on the face's plane (a plane seen nearly
+    // edge-on, whose cells reach past its horizon).
+    int dropped_components = 0;
   };
   int snapped_planes = 0;  // planes moved to meet a cluster's point
   // Every roof line that passed "compare", with the stretch of it the two

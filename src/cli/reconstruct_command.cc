@@ -74,6 +74,14 @@ void RegisterReconstruct(CLI::App& app) {
     const PointGrid grid = ReadUsableGrid(args->input, args->read, &depth_path);
     const ReconstructionResult result = Reconstruct(grid);
     const BRep& brep = result.exact.brep;
+    for (const auto& face : result.exact.faces) {
+      if (face.dropped_components > 0) {
+        std::fprintf(stderr,
+                     "%s: warning: region %d: %d part(s) left out, a corner "
+                     "is not in front of the camera on its plane\n",
+                     depth_path.c_str(), face.label, face.dropped_components);
+      }
+    }
     if (brep.faces.size() > 65535) {
       throw Failure(depth_path + ": too many faces for a 16-bit label image");
     }

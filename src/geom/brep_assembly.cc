@@ -347,7 +347,8 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
     report.kept_cells = arrangement.kept_cells;
     report.vertices = arrangement.vertices;
     for (const ImageFace& component : arrangement.components) {
-      assembler.AddFace(static_cast<int>(f), component);
+      report.dropped_components +=
+          !assembler.AddFace(static_cast<int>(f), component);
     }
     result.faces.push_back(report);
   }
