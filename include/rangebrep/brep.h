@@ -83,11 +83,12 @@ PolygonMesh BRepToMesh(const BRep& brep,
 std::string CheckBRepMesh(const BRep& brep, const PolygonMesh& mesh,
                           const std::vector<int>& face_of_polygon);
 
-// ASCII PLY of BRepToMesh with per-polygon properties (its face's plane nx
-// ny nz d, the face's index, region, pixels) and an edge element (vertex1,
-// vertex2, kind: 0 convex, 1 concave, 2 jump, 3 border; face_left, face_right).
-// Coordinates with 17 significant digits.
-std::string BRepToPly(const BRep& brep, bool triangulate = false);
+// ASCII PLY of mesh (BRepToMesh of brep) with per-polygon properties (its
+// face's plane nx ny nz d, the face's index, region, pixels) and an edge
+// element (vertex1, vertex2, kind: 0 convex, 1 concave, 2 jump, 3 border;
+// face_left, face_right). Coordinates with 17 significant digits.
+std::string BRepToPly(const BRep& brep, const PolygonMesh& mesh,
+                      const std::vector<int>& face_of_polygon);
 
 // The B-rep as the text of the thesis's Table 1.1: "N surfaces", then per
 // face "on surface k, there are altogether n vertices." and its outer loop

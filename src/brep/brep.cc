@@ -33,9 +33,8 @@ const char* EdgeKindName(EdgeKind kind) {
   return "?";
 }
 
-std::string BRepToPly(const BRep& brep, bool triangulate) {
-  std::vector<int> face_of;
-  const PolygonMesh mesh = BRepToMesh(brep, &face_of, triangulate);
+std::string BRepToPly(const BRep& brep, const PolygonMesh& mesh,
+                      const std::vector<int>& face_of) {
   std::string out =
       "ply\nformat ascii 1.0\ncomment rangebrep B-rep, camera frame\n"
       "element vertex " +

@@ -101,9 +101,10 @@ void RegisterReconstruct(CLI::App& app) {
     std::vector<std::string> written;
     try {
       if (!args->output.empty()) {
-        WriteFileAtomic(args->output, EndsWith(args->output, ".ply")
-                                          ? BRepToPly(brep, args->triangulate)
-                                          : MeshToOffText(mesh));
+        WriteFileAtomic(args->output,
+                        EndsWith(args->output, ".ply")
+                            ? BRepToPly(brep, mesh, face_of_polygon)
+                            : MeshToOffText(mesh));
         written.push_back(args->output);
       }
       if (!args->json.empty()) {

@@ -7,6 +7,7 @@
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,9 @@ struct ExactCamera {
   bool BackProject(const ExactPlane& plane, const Point2& uv,
                    Point3* point) const;
 };
+
+// Index into input.faces of each face label.
+std::map<int, int> FaceIndexOfLabel(const ExactStageInput& input);
 
 ExactPlane MakeExactPlane(const ExactStageInput::Face& face,
                           const ExactCamera& camera);

@@ -66,6 +66,14 @@ bool ExactCamera::BackProject(const ExactPlane& plane, const Point2& uv,
   return true;
 }
 
+std::map<int, int> FaceIndexOfLabel(const ExactStageInput& input) {
+  std::map<int, int> index;
+  for (size_t f = 0; f < input.faces.size(); ++f) {
+    index[input.faces[f].label] = static_cast<int>(f);
+  }
+  return index;
+}
+
 ExactPlane MakeExactPlane(const ExactStageInput::Face& face,
                           const ExactCamera& camera) {
   ExactPlane plane{FT(face.normal_cam.x()), FT(face.normal_cam.y()),
@@ -246,8 +254,7 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
   const int faces = static_cast<int>(input.faces.size());
   CandidateLines out;
   out.per_face.resize(faces);
-  std::map<int, int> index_of_label;
-  for (int f = 0; f < faces; ++f) index_of_label[input.faces[f].label] = f;
+  const std::map<int, int> index_of_label = FaceIndexOfLabel(input);
 
   // The image border: pixel centres are integers, so the frame is half a
   // pixel outside them.

@@ -31,10 +31,7 @@ double DistanceToEnd(const ExactStageInput::Line& line,
 
 void SnapJumpLines(const ExactStageInput& input,
                    const ExactStageOptions& options, CandidateLines* lines) {
-  std::map<int, int> index_of_label;
-  for (size_t f = 0; f < input.faces.size(); ++f) {
-    index_of_label[input.faces[f].label] = static_cast<int>(f);
-  }
+  const std::map<int, int> index_of_label = FaceIndexOfLabel(input);
   auto owner = [&](int id) {
     const CandidateLine& c = lines->lines[id];
     if (c.kind != LineKind::kJump || c.jump < 0) return -1;

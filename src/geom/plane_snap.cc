@@ -65,8 +65,7 @@ int SnapPlaneClusters(const ExactStageInput& input,
                       std::vector<ExactPlane>* planes) {
   if (options.snap_px <= 0) return 0;
   const int faces = static_cast<int>(input.faces.size());
-  std::map<int, int> index_of_label;
-  for (int f = 0; f < faces; ++f) index_of_label[input.faces[f].label] = f;
+  const std::map<int, int> index_of_label = FaceIndexOfLabel(input);
   std::vector<std::vector<int>> roof(faces);
   for (const RegionAdjacency& a : input.adjacency) {
     if (a.kind == BorderKind::kJump) continue;
