@@ -209,6 +209,38 @@ TEST(FillSpeckle, RunsInsideARegionJoinIt) {
   EXPECT_EQ(none.labels[2 * 12 + 1], 0);
 }
 
+TEST(RefitRegionPlanes, FitsTheWholeRegionAndLeavesOutFarPoints) {
+  // A 20 x 4 strip on the plane z = 2 + 0.1 u, its region's plane tilted
+  // (as a fit to a few pixels of a thin face's core can be), with one pixel
+  // far off the plane: the refit takes the strip's plane and leaves the far
+  // pixel out.
+  const PointGrid g = Grid(Ortho(20, 4), [](int u, int v) {
+    return u == 7 && v == 2 ? 50.0 : 2.0 + 0.1 * u;
+  });
+  Segmentation seg;
+  seg.width = 20;
+  seg.height = 4;
+  seg.labels.assign(20 * 4, 1);
+  Region region;
+  region.label = 1;
+  region.pixel_count = 80;
+  region.centroid_cam = g.point_cam[g.Index(10, 1)];
+  region.plane.normal_cam = Eigen::Vector3d(-0.1, 0.01, 1.0).normalized();
+  region.plane.d = -region.plane.normal_cam.dot(region.centroid_cam);
+  region.rms_residual = 0.05;
+  seg.regions = {region};
+  RefitRegionPlanes(g, 2.0, 0.01, &seg);
+  const Region& refit = seg.regions[0];
+  EXPECT_EQ(refit.fit_count, 79);
+  // Facing the sensor: the normal points along -z.
+  EXPECT_LT(AngleDeg(refit.plane.normal_cam, Eigen::Vector3d(0.1, 0.0, -1.0)),
+            1e-6);
+  EXPECT_LT(refit.rms_residual, 1e-6);  // the square root of a rounding
+  EXPECT_LT(std::abs(refit.plane.SignedDistance(g.point_cam[g.Index(3, 3)])),
+            1e-9);
+  EXPECT_THROW(RefitRegionPlanes(g, 0.0, 0.01, &seg), std::invalid_argument);
+}
+
 TEST(RegionOptions, CheckRefusesNonsense) {
   RegionOptions options;
   options.merge_rms_factor = 0.5;

@@ -117,6 +117,8 @@ TEST(SegmentationScenes, BordersSettleOnTheNearerPlane) {
   SegmentationOptions unsettled, settled;
   unsettled.regions.border_passes = 0;
   settled.regions.border_passes = 100;
+  // Judged against the planes the borders settled on, not the final refit.
+  unsettled.final_refit_sigmas = settled.final_refit_sigmas = 0.0;
   const int before =
       NearerTheNeighbour(grid, SegmentPointGrid(grid, unsettled));
   const int after = NearerTheNeighbour(grid, SegmentPointGrid(grid, settled));

@@ -111,6 +111,14 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
 void FillSpeckle(const std::vector<uint8_t>& speckle, int passes,
                  Segmentation* segmentation);
 
+// Each region's plane fitted again (total least squares) to the pixels of
+// its final label within sigmas times its fit's rms (at least a tenth of
+// noise_sigma) of its plane: the regions' planes come from their shrunk
+// cores, a few pixels of a thin face. Updates plane, rms, fit count and
+// centroid; a region whose pixels fix no plane keeps its own.
+void RefitRegionPlanes(const PointGrid& grid, double sigmas, double noise_sigma,
+                       Segmentation* segmentation);
+
 enum class BorderKind { kRoof, kJump, kBoth };
 
 struct RegionAdjacency {

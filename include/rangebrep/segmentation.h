@@ -18,6 +18,9 @@ struct SegmentationOptions {
   DespeckleOptions despeckle;
   // Rounds of FillSpeckle after the regions (0: speckle stays unlabelled).
   int speckle_fill_passes = 3;
+  // RefitRegionPlanes on the final regions: points within this many rms of
+  // a region's plane (0: the planes of the shrunk cores stay).
+  double final_refit_sigmas = 2.0;
   JumpEdgeOptions jumps;
   // Normals and roof edges at each of these windows, coarse to fine
   // (normals.window is replaced by each in turn).

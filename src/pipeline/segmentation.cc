@@ -33,6 +33,9 @@ void SegmentationOptions::Check() const {
         "segmentation: speckle_fill_passes must be 0 to 100");
   }
   jumps.Check();
+  if (!(final_refit_sigmas >= 0.0)) {
+    throw std::invalid_argument("segmentation: final_refit_sigmas < 0");
+  }
   if (normal_windows.empty()) {
     throw std::invalid_argument("segmentation: no normal window given");
   }
@@ -87,6 +90,10 @@ SegmentationResult SegmentPointGrid(const PointGrid& input_grid,
   r.segmentation =
       SegmentRegions(grid, r.jumps, scale_count, make, options.regions);
   FillSpeckle(r.speckle, options.speckle_fill_passes, &r.segmentation);
+  if (options.final_refit_sigmas > 0.0) {
+    RefitRegionPlanes(grid, options.final_refit_sigmas, r.jumps.noise_sigma,
+                      &r.segmentation);
+  }
   r.timings.roofs_ms = roofs_ms;
   r.timings.regions_ms = clock.LapMs() - roofs_ms;
   r.adjacency = FindAdjacency(grid, r.jumps, r.segmentation, options.adjacency);
