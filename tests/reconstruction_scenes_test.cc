@@ -75,11 +75,13 @@ int Score(const std::string& prefix, Totals* totals) {
 // a change can only make them better. two_on_floor: the slab's side face
 // (1.8 pixels wide) is not segmented, and a pyramid face seen nearly edge-on
 // whose cells near the apex go wrong. Shared stairs: the treads are strips
-// one to two pixels wide behind the step before them; hull12: two faces the
-// segmentation does not find.
-const std::map<std::string, int> kBundledShortfall = {{"two_on_floor", 2}};
+// one to two pixels wide behind the step before them; hull12: a face the
+// segmentation merges with its neighbour, and a strip whose border with the
+// next face lies a pixel off their roof line, so the sliver between them
+// goes to the neighbour (the faces must not overlap).
+const std::map<std::string, int> kBundledShortfall = {{"two_on_floor", 1}};
 const std::map<std::string, int> kSharedShortfall = {
-    {"two_on_floor", 3}, {"hull12", 2}, {"stairs", 2}};
+    {"two_on_floor", 2}, {"hull12", 2}, {"stairs", 2}};
 
 void ExpectTotals(const Totals& totals, double min_recall) {
   ASSERT_GT(totals.corners, 0);
@@ -139,6 +141,31 @@ TEST(ReconstructionScenes, SharedScenes) {
   // 98 of 107 today (stairs and two_on_floor lose corners with their thin
   // faces); issue 4 asks for 0.95.
   ExpectTotals(totals, 0.91);
+}
+
+// The B-rep's faces rendered back into the ten ABW images of ../shared,
+// scored as SegComp scores a segmentation (tolerance 0.8): issue 4 asks for
+// 0.88 of the true regions (169 of 192 today).
+TEST(ReconstructionScenes, AbwImages) {
+  RANGEBREP_REQUIRE_SHARED(abw, "abw");
+  int correct = 0, truth = 0, images = 0;
+  ForEachFile(abw, ".range", [&](const std::string& name) {
+    const std::string path = abw + "/" + name + ".range";
+    if (!std::filesystem::exists(abw + "/" + name + ".gt-seg")) return;
+    const DepthInput input = ReadDepthInput(path);
+    const ReconstructionResult result =
+        Reconstruct(MakePointGrid(input.image, input.camera));
+    std::vector<int> face_of_polygon;
+    const PolygonMesh mesh = BRepToMesh(result.exact.brep, &face_of_polygon);
+    EXPECT_EQ(CheckBRepMesh(result.exact.brep, mesh, face_of_polygon), "")
+        << name;
+    const EvalReport report = EvaluateMesh(mesh, LoadEvalScene(path));
+    correct += report.hoover.correct;
+    truth += report.hoover.truth_regions;
+    ++images;
+  });
+  EXPECT_EQ(images, 10);
+  EXPECT_GE(correct, 0.88 * truth) << correct << " of " << truth;
 }
 
 }  // namespace

@@ -337,9 +337,23 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
   }
   Assembler assembler(input, camera, planes, lines);
   const std::vector<PixelBox> boxes = FaceBoxes(input);
-  for (size_t f = 0; f < input.faces.size(); ++f) {
-    const FaceArrangement arrangement =
-        ArrangeFace(input, static_cast<int>(f), boxes[f], lines, options);
+  const int faces = static_cast<int>(input.faces.size());
+  std::vector<FaceArrangement> arrangements;
+  for (int f = 0; f < faces; ++f) {
+    arrangements.push_back(ArrangeFace(input, f, boxes[f], lines, options));
+  }
+  // Faces that kept a cell across a roof line are arranged again, with the
+  // others' unions to check it against (rare: thin slivers).
+  std::vector<std::vector<ImageFace>> claimed;
+  for (const FaceArrangement& a : arrangements) claimed.push_back(a.components);
+  for (int f = 0; f < faces; ++f) {
+    if (arrangements[f].contested) {
+      arrangements[f] =
+          ArrangeFace(input, f, boxes[f], lines, options, &claimed);
+    }
+  }
+  for (int f = 0; f < faces; ++f) {
+    const FaceArrangement& arrangement = arrangements[f];
     ExactStageResult::FaceReport report;
     report.label = input.faces[f].label;
     report.candidate_lines = static_cast<int>(lines.per_face[f].size());
@@ -347,8 +361,7 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
     report.kept_cells = arrangement.kept_cells;
     report.vertices = arrangement.vertices;
     for (const ImageFace& component : arrangement.components) {
-      report.dropped_components +=
-          !assembler.AddFace(static_cast<int>(f), component);
+      report.dropped_components += !assembler.AddFace(f, component);
     }
     result.faces.push_back(report);
   }

@@ -80,6 +80,9 @@ struct CandidateLine {
   // Roof: where the regions' border supports it ("compare"), image points.
   std::array<Eigen::Vector2d, 2> extent = {Eigen::Vector2d::Zero(),
                                            Eigen::Vector2d::Zero()};
+  // Roof: the sign of a u + b v + c on face_a's side along the extent (its
+  // pixels and face_b's there say which), 0 if they do not tell.
+  int side_a = 0;
 };
 
 struct CandidateLines {
@@ -117,6 +120,9 @@ struct ImageFace {
 };
 struct FaceArrangement {
   std::vector<ImageFace> components;
+  // A cell across one of its roof lines was kept, and no other faces'
+  // unions were given to check it against.
+  bool contested = false;
   int cells = 0;
   int kept_cells = 0;
   std::vector<CandidateVertex> vertices;
@@ -130,10 +136,13 @@ struct PixelBox {
 std::vector<PixelBox> FaceBoxes(const ExactStageInput& input);
 
 // The face's exact Arrangement_2 of its candidate lines, cells kept by the
-// support of the face's pixels ("compare"), their union's loops.
-FaceArrangement ArrangeFace(const ExactStageInput& input, int face,
-                            const PixelBox& box, const CandidateLines& lines,
-                            const ExactStageOptions& options);
+// support of the face's pixels ("compare"), their union's loops. claimed,
+// when given, holds every face's components from a first pass: a kept cell
+// across a roof line that the face on the other side covers is dropped.
+FaceArrangement ArrangeFace(
+    const ExactStageInput& input, int face, const PixelBox& box,
+    const CandidateLines& lines, const ExactStageOptions& options,
+    const std::vector<std::vector<ImageFace>>* claimed = nullptr);
 
 // The exact value of x as "p/q" (or "p") in lowest terms, and rounded once
 // to the nearest double.

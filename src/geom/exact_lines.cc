@@ -153,6 +153,50 @@ bool BorderFollows(const Line2& line,
   return near > 0 && near >= options.min_roof_support * border.size();
 }
 
+// Which side of a roof line face a's pixels lie on along its supported
+// extent: the sign of a u + b v + c there, by the pixels of both regions
+// within reach_px of the line (a's on one side, b's on the other); 0 if
+// they do not tell.
+int SideOfFaceA(const ExactStageInput& input, const Line2& line,
+                const std::array<Eigen::Vector2d, 2>& extent, int label_a,
+                int label_b, double reach_px) {
+  const double a = CGAL::to_double(line.a()), b = CGAL::to_double(line.b());
+  const double c = CGAL::to_double(line.c());
+  const double norm = std::hypot(a, b);
+  const Eigen::Vector2d normal(a / norm, b / norm),
+      along(-normal.y(), normal.x());
+  const double t0 = std::min(along.dot(extent[0]), along.dot(extent[1]));
+  const double t1 = std::max(along.dot(extent[0]), along.dot(extent[1]));
+  const int u0 = std::max(
+      0, static_cast<int>(
+             std::floor(std::min(extent[0].x(), extent[1].x()) - reach_px)));
+  const int u1 = std::min(
+      input.width - 1, static_cast<int>(std::ceil(
+                           std::max(extent[0].x(), extent[1].x()) + reach_px)));
+  const int v0 = std::max(
+      0, static_cast<int>(
+             std::floor(std::min(extent[0].y(), extent[1].y()) - reach_px)));
+  const int v1 = std::min(
+      input.height - 1,
+      static_cast<int>(
+          std::ceil(std::max(extent[0].y(), extent[1].y()) + reach_px)));
+  int score = 0;  // pixels saying a is on the positive side, minus contrary
+  for (int v = v0; v <= v1; ++v) {
+    for (int u = u0; u <= u1; ++u) {
+      const int l = input.labels[static_cast<size_t>(v) * input.width + u];
+      if (l != label_a && l != label_b) continue;
+      const Eigen::Vector2d p(u, v);
+      const double distance = normal.dot(p) + c / norm;
+      const double t = along.dot(p);
+      if (std::abs(distance) > reach_px || t < t0 || t > t1 || distance == 0) {
+        continue;
+      }
+      score += (distance > 0) == (l == label_a) ? 1 : -1;
+    }
+  }
+  return score > 0 ? 1 : score < 0 ? -1 : 0;
+}
+
 // The total-least-squares line of a region border's samples, if it is
 // straight: enough samples, all within roof_support_px of the line.
 bool FitBorderLine(const std::vector<Eigen::Vector2d>& border,
@@ -288,6 +332,9 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
     const int id = static_cast<int>(out.lines.size());
     out.lines.push_back({line, LineKind::kRoof, a->second, b->second});
     out.lines.back().extent = extent;
+    out.lines.back().side_a =
+        SideOfFaceA(input, line, extent, adjacency.label_a, adjacency.label_b,
+                    options.roof_support_px);
     AddUnique(out.lines, id, &out.per_face[a->second]);
     AddUnique(out.lines, id, &out.per_face[b->second]);
   }

@@ -5,9 +5,11 @@
 #include <CGAL/Arr_extended_dcel.h>
 #include <CGAL/Arr_segment_traits_2.h>
 #include <CGAL/Arrangement_2.h>
+#include <CGAL/Polygon_2_algorithms.h>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "geom/exact_geometry.h"
 
@@ -115,6 +117,65 @@ void DecideSmallCells(Arrangement* arr) {
   }
 }
 
+// The cells of face i's arrangement that meet one of its roof lines (i, j),
+// within the line's supported extent, from j's side, each with those j:
+// along the extent j lies on one side and i on the other, so a cell there
+// is a sliver between the fitted line and the pixels' border.
+std::map<Arrangement::Face_handle, std::vector<int>> CellsAcrossRoofLines(
+    const CandidateLines& lines, int face, Arrangement* arr) {
+  std::map<Arrangement::Face_handle, std::vector<int>> across;
+  for (auto edge = arr->edges_begin(); edge != arr->edges_end(); ++edge) {
+    for (int id : edge->curve().data()) {
+      if (id < 0) continue;
+      const CandidateLine& line = lines.lines[id];
+      if (line.kind != LineKind::kRoof || line.side_a == 0) continue;
+      if (line.face_a != face && line.face_b != face) continue;
+      // The edge's midpoint within the extent.
+      const Eigen::Vector2d mid(
+          0.5 * (CGAL::to_double(edge->source()->point().x()) +
+                 CGAL::to_double(edge->target()->point().x())),
+          0.5 * (CGAL::to_double(edge->source()->point().y()) +
+                 CGAL::to_double(edge->target()->point().y())));
+      const Eigen::Vector2d along = line.extent[1] - line.extent[0];
+      const double t = along.dot(mid - line.extent[0]);
+      if (t < 0 || t > along.squaredNorm()) continue;
+      const int own_side = line.face_a == face ? line.side_a : -line.side_a;
+      // A halfedge's face is on its left: the sign of the line there is
+      // that of its normal (a, b) against the direction turned left.
+      const Kernel::Vector_2 d =
+          edge->target()->point() - edge->source()->point();
+      const int left_sign =
+          CGAL::sign(line.line.b() * d.x() - line.line.a() * d.y());
+      const auto far_side = left_sign == own_side ? edge->twin() : edge;
+      if (far_side->face()->is_unbounded()) continue;
+      std::vector<int>& others = across[far_side->face()];
+      const int other = line.face_a == face ? line.face_b : line.face_a;
+      if (std::find(others.begin(), others.end(), other) == others.end()) {
+        others.push_back(other);
+      }
+    }
+  }
+  return across;
+}
+
+// Whether an image point lies inside a face's kept union (its components
+// from the first pass).
+bool Covers(const std::vector<ImageFace>& components, const Point2& point) {
+  auto inside = [&](const ImageLoop& loop) {
+    return CGAL::bounded_side_2(loop.points.begin(), loop.points.end(), point,
+                                Kernel()) == CGAL::ON_BOUNDED_SIDE;
+  };
+  for (const ImageFace& component : components) {
+    if (!inside(component.outer)) continue;
+    bool in_hole = false;
+    for (const ImageLoop& hole : component.holes) {
+      in_hole = in_hole || inside(hole);
+    }
+    if (!in_hole) return true;
+  }
+  return false;
+}
+
 // The line an edge lies on: the smallest id of its curve's lines (several
 // when candidate lines overlap there), -1 for none.
 int EdgeLine(Arrangement::Halfedge_const_handle edge) {
@@ -128,24 +189,112 @@ int EdgeLine(Arrangement::Halfedge_const_handle edge) {
 // The loop of a CCB as image points, without the vertices where it goes
 // straight on (two edges on one line: a removed line crossed there),
 // reversed into the sensor's orientation (the image's v axis points down).
-ImageLoop ReadLoop(Arrangement::Ccb_halfedge_const_circulator first) {
-  std::vector<Point2> points;
+// ids: the arrangement vertex of each point, to find where the loop
+// passes a vertex twice.
+ImageLoop ReadLoop(Arrangement::Ccb_halfedge_const_circulator first,
+                   std::vector<const void*>* ids) {
+  std::vector<Arrangement::Vertex_const_handle> vertices;
   std::vector<int> lines;
   auto edge = first;
   do {
-    points.push_back(edge->source()->point());
+    vertices.push_back(edge->source());
     lines.push_back(EdgeLine(edge));
   } while (++edge != first);
   // Reversed: point k of the loop is followed by the edge that led into it.
   ImageLoop loop;
-  const size_t n = points.size();
+  ids->clear();
+  const size_t n = vertices.size();
   for (size_t k = n; k-- > 0;) {
     const int in = lines[(k + n - 1) % n], out = lines[k];
     if (in == out && in >= 0) continue;
-    loop.points.push_back(points[k]);
+    loop.points.push_back(vertices[k]->point());
     loop.line.push_back(in);
+    ids->push_back(&*vertices[k]);
   }
   return loop;
+}
+
+// A loop that passes a vertex twice (the union of the kept cells pinched
+// there: two lobes touching, or a hole touching the outline) as simple
+// loops, cut at every such vertex. Each keeps its edges' lines.
+std::vector<ImageLoop> SplitAtPinches(const ImageLoop& loop,
+                                      const std::vector<const void*>& ids) {
+  std::vector<ImageLoop> out;
+  ImageLoop path;
+  std::vector<const void*> path_ids;
+  for (size_t k = 0; k < loop.points.size(); ++k) {
+    const auto seen = std::find(path_ids.begin(), path_ids.end(), ids[k]);
+    if (seen != path_ids.end()) {
+      // The stretch since its first visit closes on itself.
+      const size_t i = seen - path_ids.begin();
+      ImageLoop piece;
+      piece.points.assign(path.points.begin() + i, path.points.end());
+      piece.line.assign(path.line.begin() + i, path.line.end());
+      if (piece.points.size() >= 3) out.push_back(std::move(piece));
+      path.points.resize(i);
+      path.line.resize(i);
+      path_ids.resize(i);
+    }
+    path.points.push_back(loop.points[k]);
+    path.line.push_back(loop.line[k]);
+    path_ids.push_back(ids[k]);
+  }
+  if (path.points.size() >= 3) out.push_back(std::move(path));
+  return out;
+}
+
+// The orientation of a simple loop, at its lexicographically smallest
+// point (a convex corner).
+CGAL::Orientation LoopOrientation(const ImageLoop& loop) {
+  const size_t n = loop.points.size();
+  const size_t k = std::min_element(loop.points.begin(), loop.points.end()) -
+                   loop.points.begin();
+  return CGAL::orientation(loop.points[(k + n - 1) % n], loop.points[k],
+                           loop.points[(k + 1) % n]);
+}
+
+// The components of a kept cell of the union: its outer loop and holes,
+// each split at its pinches; loops turned like an outer one (clockwise in
+// (u, v) once read: the arrangement's outer boundaries are counterclockwise)
+// are components, the others holes of the one they lie in.
+void ReadComponents(Arrangement::Face_const_handle cell,
+                    std::vector<ImageFace>* out) {
+  std::vector<ImageLoop> loops;
+  std::vector<const void*> ids;
+  ImageLoop whole = ReadLoop(cell->outer_ccb(), &ids);
+  for (ImageLoop& piece : SplitAtPinches(whole, ids)) {
+    loops.push_back(std::move(piece));
+  }
+  for (auto hole = cell->inner_ccbs_begin(); hole != cell->inner_ccbs_end();
+       ++hole) {
+    whole = ReadLoop(*hole, &ids);
+    for (ImageLoop& piece : SplitAtPinches(whole, ids)) {
+      loops.push_back(std::move(piece));
+    }
+  }
+  const size_t first = out->size();
+  std::vector<ImageLoop> holes;
+  for (ImageLoop& loop : loops) {
+    if (LoopOrientation(loop) == CGAL::CLOCKWISE) {
+      out->push_back({std::move(loop), {}});
+    } else {
+      holes.push_back(std::move(loop));
+    }
+  }
+  for (ImageLoop& hole : holes) {
+    // The midpoint of an edge: no edge is on two loops.
+    const Point2 inside = CGAL::midpoint(hole.points[0], hole.points[1]);
+    size_t owner = first;
+    for (size_t c = first; c < out->size(); ++c) {
+      const std::vector<Point2>& outer = (*out)[c].outer.points;
+      if (CGAL::bounded_side_2(outer.begin(), outer.end(), inside, Kernel()) ==
+          CGAL::ON_BOUNDED_SIDE) {
+        owner = c;
+        break;
+      }
+    }
+    if (owner < out->size()) (*out)[owner].holes.push_back(std::move(hole));
+  }
 }
 
 // Whether a pixel of label lies within reach pixels of uv.
@@ -210,6 +359,7 @@ void ClassifyVertices(const ExactStageInput& input, int label,
 // rect that is not the image border (the rectangle was too small).
 bool ArrangeIn(const ExactStageInput& input, int face,
                const CandidateLines& lines, const ExactStageOptions& options,
+               const std::vector<std::vector<ImageFace>>* claimed,
                const Rect& rect, const Rect& image, FaceArrangement* out) {
   const int label = input.faces[face].label;
   std::vector<Curve> segments;
@@ -263,7 +413,43 @@ bool ArrangeIn(const ExactStageInput& input, int face,
       cell->set_data(own ? 1 : 0);
     }
   }
+  // Small cells have too few pixels to say whose they are; across a roof
+  // line the line says it.
+  const auto across = CellsAcrossRoofLines(lines, face, &arr);
+  for (const auto& [cell, others] : across) {
+    if (cell->data() == -1) cell->set_data(0);
+  }
   DecideSmallCells(&arr);
+  // A kept cell across a roof line that the face on the other side keeps
+  // too (its arrangement has no line through the sliver, so its cell there
+  // is larger) would make the faces overlap: the roof line, which the
+  // border supports there, gives it to the other face. A kept cell across
+  // that the other face does not keep stays: a region may wrap round the
+  // end of a roof line's support.
+  out->contested = false;
+  for (const auto& [cell, others] : across) {
+    if (cell->data() != 1) continue;
+    if (claimed == nullptr) {
+      out->contested = true;
+      continue;
+    }
+    // Cells are convex: the mean of the corners is inside.
+    FT u(0), v(0);
+    int n = 0;
+    auto edge = cell->outer_ccb();
+    do {
+      u += edge->source()->point().x();
+      v += edge->source()->point().y();
+      ++n;
+    } while (++edge != cell->outer_ccb());
+    const Point2 inside(u / n, v / n);
+    for (int other : others) {
+      if (Covers((*claimed)[other], inside)) {
+        cell->set_data(0);
+        break;
+      }
+    }
+  }
 
   // A kept cell on a side of rect inside the image: rect was too small.
   for (auto edge = arr.edges_begin(); edge != arr.edges_end(); ++edge) {
@@ -288,14 +474,7 @@ bool ArrangeIn(const ExactStageInput& input, int face,
 
   out->components.clear();
   for (auto cell = arr.faces_begin(); cell != arr.faces_end(); ++cell) {
-    if (cell->data() != 1) continue;
-    ImageFace component;
-    component.outer = ReadLoop(cell->outer_ccb());
-    for (auto hole = cell->inner_ccbs_begin(); hole != cell->inner_ccbs_end();
-         ++hole) {
-      component.holes.push_back(ReadLoop(*hole));
-    }
-    out->components.push_back(std::move(component));
+    if (cell->data() == 1) ReadComponents(cell, &out->components);
   }
   return true;
 }
@@ -327,9 +506,10 @@ std::vector<PixelBox> FaceBoxes(const ExactStageInput& input) {
   return out;
 }
 
-FaceArrangement ArrangeFace(const ExactStageInput& input, int face,
-                            const PixelBox& box, const CandidateLines& lines,
-                            const ExactStageOptions& options) {
+FaceArrangement ArrangeFace(
+    const ExactStageInput& input, int face, const PixelBox& box,
+    const CandidateLines& lines, const ExactStageOptions& options,
+    const std::vector<std::vector<ImageFace>>* claimed) {
   FaceArrangement out;
   if (box.u1 < 0) return out;  // no pixels
   const Rect image(Point2(-0.5, -0.5),
@@ -343,9 +523,11 @@ FaceArrangement ArrangeFace(const ExactStageInput& input, int face,
                            std::max(box.v0 - margin, 0) - 0.5),
                     Point2(std::min(box.u1 + margin, input.width - 1) + 0.5,
                            std::min(box.v1 + margin, input.height - 1) + 0.5));
-    if (ArrangeIn(input, face, lines, options, near, image, &out)) return out;
+    if (ArrangeIn(input, face, lines, options, claimed, near, image, &out)) {
+      return out;
+    }
   }
-  ArrangeIn(input, face, lines, options, image, image, &out);
+  ArrangeIn(input, face, lines, options, claimed, image, image, &out);
   return out;
 }
 
