@@ -95,6 +95,17 @@ void BM_Hough(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(DetectJumpLines(jumps));
 }
 
+// The jump pixels the Hough transform reads where data ends (the
+// reconstruction's face borders against missing data).
+void BM_DataBorder(benchmark::State& state) {
+  REQUIRE_INPUT(state, grid);
+  const JumpEdgeMap jumps = DetectJumpEdges(*grid);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        WithDataBorder(jumps, *grid, FindDataBorder(*grid)));
+  }
+}
+
 void BM_Segmentation(benchmark::State& state) {
   REQUIRE_INPUT(state, grid);
   for (auto _ : state) benchmark::DoNotOptimize(SegmentPointGrid(*grid));
@@ -107,6 +118,7 @@ BENCHMARK(BM_Normals)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RoofEdges)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Regions)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Hough)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DataBorder)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Segmentation)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
