@@ -4,6 +4,7 @@
 // background everywhere; a scanner's "no data" is the far side of a jump).
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
@@ -17,6 +18,24 @@ void DataBorderOptions::Check() const {
     throw std::invalid_argument("data border: min_gap_pixels must be >= 1");
   }
 }
+
+namespace {
+
+// The first u in [from, to) with row[u] == 0, else to; eight at a time over
+// runs with none (a word has a zero byte where (x - 1s) & ~x & 0x80s != 0).
+int NextZero(const uint8_t* row, int from, int to) {
+  constexpr uint64_t kOnes = 0x0101010101010101ull;
+  int u = from;
+  for (; u + 8 <= to; u += 8) {
+    uint64_t x;
+    std::memcpy(&x, row + u, sizeof x);
+    if ((x - kOnes) & ~x & (kOnes * 0x80)) break;
+  }
+  while (u < to && row[u] != 0) ++u;
+  return u;
+}
+
+}  // namespace
 
 std::vector<uint8_t> FindDataBorder(const PointGrid& grid,
                                     const DataBorderOptions& options) {
@@ -42,13 +61,9 @@ std::vector<uint8_t> FindDataBorder(const PointGrid& grid,
     const uint8_t* row = valid + static_cast<size_t>(v) * w;
     const int row_begin = static_cast<int>(runs.size());
     int a = above_begin;
-    for (int u = 0; u < w;) {
-      if (row[u]) {
-        ++u;
-        continue;
-      }
+    for (int u = NextZero(row, 0, w); u < w; u = NextZero(row, u, w)) {
       const int start = u;
-      while (u < w && !row[u]) ++u;
+      u = edges_internal::NextSet(row, u, w);
       const int r = static_cast<int>(runs.size());
       runs.push_back({start, u, v});
       parent.push_back(r);
