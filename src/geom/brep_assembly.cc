@@ -342,12 +342,19 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
   for (int f = 0; f < faces; ++f) {
     arrangements.push_back(ArrangeFace(input, f, boxes[f], lines, options));
   }
-  // Faces that kept a cell across a roof line are arranged again, with the
-  // others' unions to check it against (rare: thin slivers).
+  // Faces that kept a cell across a roof line that the face on its other
+  // side covers too are arranged again, with the others' unions to give
+  // such cells away (rare: thin slivers).
   std::vector<std::vector<ImageFace>> claimed;
   for (const FaceArrangement& a : arrangements) claimed.push_back(a.components);
   for (int f = 0; f < faces; ++f) {
-    if (arrangements[f].contested) {
+    bool overlaps = false;
+    for (const FaceArrangement::Contested& cell : arrangements[f].contested) {
+      for (int other : cell.others) {
+        overlaps = overlaps || Covers(claimed[other], cell.inside);
+      }
+    }
+    if (overlaps) {
       arrangements[f] =
           ArrangeFace(input, f, boxes[f], lines, options, &claimed);
     }

@@ -120,9 +120,14 @@ struct ImageFace {
 };
 struct FaceArrangement {
   std::vector<ImageFace> components;
-  // A cell across one of its roof lines was kept, and no other faces'
-  // unions were given to check it against.
-  bool contested = false;
+  // Kept cells across one of its roof lines when no other faces' unions
+  // were given to check them against: a point inside each, and the faces
+  // on the lines' other sides.
+  struct Contested {
+    Point2 inside;
+    std::vector<int> others;
+  };
+  std::vector<Contested> contested;
   int cells = 0;
   int kept_cells = 0;
   std::vector<CandidateVertex> vertices;
@@ -134,6 +139,9 @@ struct PixelBox {
   int u0, v0, u1, v1;
 };
 std::vector<PixelBox> FaceBoxes(const ExactStageInput& input);
+
+// Whether an image point lies inside a face's kept union.
+bool Covers(const std::vector<ImageFace>& components, const Point2& point);
 
 // The face's exact Arrangement_2 of its candidate lines, cells kept by the
 // support of the face's pixels ("compare"), their union's loops. claimed,

@@ -158,8 +158,8 @@ std::map<Arrangement::Face_handle, std::vector<int>> CellsAcrossRoofLines(
   return across;
 }
 
-// Whether an image point lies inside a face's kept union (its components
-// from the first pass).
+}  // namespace
+
 bool Covers(const std::vector<ImageFace>& components, const Point2& point) {
   auto inside = [&](const ImageLoop& loop) {
     return CGAL::bounded_side_2(loop.points.begin(), loop.points.end(), point,
@@ -175,6 +175,8 @@ bool Covers(const std::vector<ImageFace>& components, const Point2& point) {
   }
   return false;
 }
+
+namespace {
 
 // The line an edge lies on: the smallest id of its curve's lines (several
 // when candidate lines overlap there), -1 for none.
@@ -426,13 +428,9 @@ bool ArrangeIn(const ExactStageInput& input, int face,
   // border supports there, gives it to the other face. A kept cell across
   // that the other face does not keep stays: a region may wrap round the
   // end of a roof line's support.
-  out->contested = false;
+  out->contested.clear();
   for (const auto& [cell, others] : across) {
     if (cell->data() != 1) continue;
-    if (claimed == nullptr) {
-      out->contested = true;
-      continue;
-    }
     // Cells are convex: the mean of the corners is inside.
     FT u(0), v(0);
     int n = 0;
@@ -443,6 +441,10 @@ bool ArrangeIn(const ExactStageInput& input, int face,
       ++n;
     } while (++edge != cell->outer_ccb());
     const Point2 inside(u / n, v / n);
+    if (claimed == nullptr) {
+      out->contested.push_back({inside, others});
+      continue;
+    }
     for (int other : others) {
       if (Covers((*claimed)[other], inside)) {
         cell->set_data(0);
