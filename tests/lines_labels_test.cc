@@ -123,6 +123,34 @@ TEST(LabelJumpLines, LinesWithOnePlaneOnBothSidesAreDropped) {
   EXPECT_EQ(kept[0].start_uv, Eigen::Vector2d(19.5, 16));
 }
 
+TEST(LabelJumpLines, PieceOfALongerLineIsFittedToItsOwnPixels) {
+  // A line a little tilted against the near face's top edge (as one Hough
+  // line along two faces' nearly collinear edges is), reaching past it over
+  // the far plane, with the edge's pixels: the face's piece is the line of
+  // its own pixels, v = 15, from where its samples start to where they end.
+  const Scene s = MakeScene();
+  JumpLine line = MakeLine({5, 14.5}, {75, 16.5});
+  for (int u = kU0; u < kU1; ++u) line.pixels.push_back(15 * kSize + u);
+  std::vector<JumpLine> kept = LabelJumpLines(s.grid, s.segmentation, {line});
+  ASSERT_EQ(kept.size(), 1u);
+  const JumpLine& piece = kept[0];
+  EXPECT_EQ(piece.face_label, 1);
+  EXPECT_NEAR(piece.line_uv.x(), 0.0, 1e-9);
+  EXPECT_NEAR(piece.line_uv.z() / piece.line_uv.y(), -15.0, 1e-9);
+  // Same orientation as the line it came from.
+  EXPECT_GT(piece.line_uv.y() * line.line_uv.y(), 0.0);
+  EXPECT_NEAR(piece.start_uv.y(), 15.0, 1e-9);
+  EXPECT_NEAR(piece.end_uv.y(), 15.0, 1e-9);
+  EXPECT_GT(piece.start_uv.x(), kU0 - 4.0);
+  EXPECT_LT(piece.end_uv.x(), kU1 + 4.0);
+  // With a threshold above the gain, the piece keeps the whole line.
+  JumpLabelOptions keep;
+  keep.piece_refit_px = 1.0;
+  kept = LabelJumpLines(s.grid, s.segmentation, {line}, keep);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].line_uv, line.line_uv);
+}
+
 TEST(LabelJumpLines, LineOverDifferentSurfacesIsNoise) {
   // Thesis figure 3.11: a declared edge made of pixels of several surfaces
   // (here diagonal through the near face and the far plane) fits no face.

@@ -112,6 +112,12 @@ struct JumpLabelOptions {
   // samples each bounding that face (one image line along the outline of
   // several faces).
   int min_run_samples = 5;
+  // Such a piece is fitted again to its own pixels (at least 8) when they
+  // lie nearer that line than the whole one by more than this, rms, in
+  // pixels: edges of several faces nearly, not exactly, on one image line
+  // (a pinhole view) each get their own; collinear ones (an orthographic
+  // block) keep the fit to all their pixels.
+  double piece_refit_px = 0.25;
   void Check() const;  // throws std::invalid_argument naming the field
 };
 

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "lines/line_fit.h"
 #include "rangebrep/lines.h"
 
 namespace rangebrep {
@@ -69,6 +70,37 @@ bool OnPlane(const PointGrid& grid, const Region& region,
       options.fit_rms_factor * region.rms_residual +
       options.fit_footprints * grid.camera.Footprint(point.z());
   return std::abs(region.plane.SignedDistance(point)) <= tolerance;
+}
+
+// A piece of a line split between faces, fitted again to its own pixels
+// when they lie clearly nearer their own line than the whole one (see
+// JumpLabelOptions::piece_refit_px); its ends moved onto the new line.
+void RefitPiece(int width, const JumpLabelOptions& options, JumpLine* piece) {
+  constexpr size_t kMinPixels = 8;
+  if (piece->pixels.size() < kMinPixels) return;
+  const Eigen::Vector2d first(piece->pixels[0] % width,
+                              piece->pixels[0] / width);
+  lines_internal::LineMoments moments(first);
+  Eigen::Vector3d joint = piece->line_uv / piece->line_uv.head<2>().norm();
+  double joint_sq = 0.0;
+  for (int pixel : piece->pixels) {
+    const double u = pixel % width, v = pixel / width;
+    moments.Add(u, v);
+    const double distance = joint.x() * u + joint.y() * v + joint.z();
+    joint_sq += distance * distance;
+  }
+  const lines_internal::LineMoments::Fit own = moments.Solve();
+  const double joint_rms = std::sqrt(joint_sq / piece->pixels.size());
+  if (!own.ok || joint_rms <= own.rms + options.piece_refit_px) return;
+  // Same orientation as before, so the near side stays on the same sign.
+  Eigen::Vector3d line = own.line;
+  if (line.head<2>().dot(joint.head<2>()) < 0) line = -line;
+  auto onto = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d {
+    return p - (line.head<2>().dot(p) + line.z()) * line.head<2>();
+  };
+  piece->line_uv = line;
+  piece->start_uv = onto(piece->start_uv);
+  piece->end_uv = onto(piece->end_uv);
 }
 
 // Labels one line: appends it to out with its face, or the pieces of it
@@ -163,6 +195,7 @@ void Label(const PointGrid& grid, const Segmentation& segmentation,
       }
       piece.face_label = supports[k0];
       piece.face_support = 1.0;
+      RefitPiece(grid.width, options, &piece);
       out->push_back(std::move(piece));
     }
     k0 = k1 + 1;
@@ -185,6 +218,8 @@ void JumpLabelOptions::Check() const {
   Require(std::isfinite(min_support) && min_support > 0.0 && min_support <= 1.0,
           "min_support", "must be in (0, 1]");
   Require(min_run_samples >= 2, "min_run_samples", "must be >= 2");
+  Require(std::isfinite(piece_refit_px) && piece_refit_px >= 0.0,
+          "piece_refit_px", "must be >= 0");
 }
 
 std::vector<JumpLine> LabelJumpLines(const PointGrid& grid,
