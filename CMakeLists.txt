@@ -21,6 +21,12 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PNG REQUIRED)
 find_package(CGAL 5.5 REQUIRED)
+# CGAL single-threaded, in every translation unit alike (one definition of
+# its templates): its lazy exact numbers then skip std::call_once, whose
+# first call for each number is a futex system call in glibc, a third of
+# the exact stage's time on ABW images. The exact stage's entry points hold
+# one lock instead (src/geom), so they may still be called from threads.
+add_compile_definitions(CGAL_HAS_NO_THREADS)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

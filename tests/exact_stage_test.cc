@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <set>
+#include <thread>
 
 #include "exact_fixture.h"
 #include "grid_fixture.h"
@@ -185,6 +186,34 @@ TEST(ExactStage, BoxGivesItsSevenVisibleCornersExactly) {
       if (length > 20) EXPECT_GT(std::abs(t1 - t0), 0.8 * length);
     }
     EXPECT_EQ(on_an_edge, 1) << roof.label_a << "-" << roof.label_b;
+  }
+}
+
+// CGAL is built single-threaded and the exact stage's entry points hold one
+// lock: calls from several threads give what one thread gives.
+TEST(ExactStage, CallsFromSeveralThreadsAgreeWithOne) {
+  const Polyhedron box = Moved(MakeBox({30, 30, 30}), {30, 20, 220});
+  const ExactScene scene = MakeExactScene({box}, TestPinhole());
+  using Strings = std::set<std::array<std::string, 3>>;
+  const Strings alone = VertexStrings(BuildBRep(scene.input).brep);
+  std::vector<Strings> got(4);
+  std::vector<std::string> checks(4);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < 3; ++k) {
+        const ExactStageResult result = BuildBRep(scene.input);
+        std::vector<int> face_of;
+        const PolygonMesh mesh = BRepToMesh(result.brep, &face_of);
+        checks[t] += CheckBRepMesh(result.brep, mesh, face_of);
+        got[t] = VertexStrings(result.brep);
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  for (int t = 0; t < 4; ++t) {
+    EXPECT_EQ(got[t], alone) << t;
+    EXPECT_EQ(checks[t], "") << t;
   }
 }
 

@@ -314,6 +314,7 @@ class Assembler {
 ExactStageResult BuildBRep(const ExactStageInput& input,
                            const ExactStageOptions& options) {
   using namespace geom;
+  const std::lock_guard<std::recursive_mutex> hold(CgalLock());
   input.Check();
   options.Check();
   const auto start = std::chrono::steady_clock::now();

@@ -12,6 +12,7 @@
 #include <list>
 #include <map>
 
+#include "geom/cgal_lock.h"
 #include "rangebrep/brep.h"
 
 namespace rangebrep {
@@ -156,6 +157,7 @@ std::vector<std::vector<int>> SplitFace(const BRep& brep, const BRepFace& face,
 
 PolygonMesh BRepToMesh(const BRep& brep, std::vector<int>* face_of_polygon,
                        bool triangulate) {
+  const std::lock_guard<std::recursive_mutex> hold(geom::CgalLock());
   PolygonMesh mesh;
   for (const BRepVertex& v : brep.vertices)
     mesh.vertices.push_back(v.point_cam);
@@ -178,6 +180,7 @@ PolygonMesh BRepToMesh(const BRep& brep, std::vector<int>* face_of_polygon,
 
 std::string CheckBRepMesh(const BRep& brep, const PolygonMesh& mesh,
                           const std::vector<int>& face_of_polygon) {
+  const std::lock_guard<std::recursive_mutex> hold(geom::CgalLock());
   using Mesh = CGAL::Surface_mesh<Epick::Point_3>;
   Mesh surface;
   std::vector<Mesh::Vertex_index> index;

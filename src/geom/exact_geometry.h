@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "geom/cgal_lock.h"
 #include "rangebrep/camera.h"
 #include "rangebrep/exact_stage.h"
 

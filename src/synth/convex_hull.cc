@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "geom/cgal_lock.h"
 #include "rangebrep/synth.h"
 
 namespace rangebrep {
@@ -41,6 +42,7 @@ bool SpansSpace(const std::vector<Point>& p) {
 }  // namespace
 
 Polyhedron MakeConvexHull(const std::vector<Eigen::Vector3d>& points) {
+  const std::lock_guard<std::recursive_mutex> hold(geom::CgalLock());
   std::vector<Point> input;
   for (const auto& q : points) {
     if (!q.allFinite()) {
