@@ -143,6 +143,33 @@ TEST(ReconstructionScenes, SharedScenes) {
   ExpectTotals(totals, 0.91);
 }
 
+// Scenes a sweep of random scenes found the reconstruction failing on
+// (tests/scenes/): a face seen edge-on whose loops crossed once rounded (a
+// crash in the mesh writer), and faces that overlapped beside a roof line
+// (an invalid mesh). Each must now give a valid mesh.
+TEST(ReconstructionScenes, HardScenesGiveValidMeshes) {
+  TempDir dir;
+  const std::string scenes =
+      (std::filesystem::path(RANGEBREP_SOURCE_DIR) / "tests" / "scenes")
+          .string();
+  int count = 0;
+  ForEachFile(scenes, ".scene.json", [&](const std::string& name) {
+    const std::string prefix = dir / name;
+    WriteSynthResult(prefix, RenderScene(ReadSceneJson(scenes + "/" + name +
+                                                       ".scene.json")));
+    const DepthInput input = ReadDepthInput(prefix + ".depth.png");
+    const ReconstructionResult result =
+        Reconstruct(MakePointGrid(input.image, input.camera));
+    EXPECT_GT(result.exact.brep.faces.size(), 2u) << name;
+    std::vector<int> face_of_polygon;
+    const PolygonMesh mesh = BRepToMesh(result.exact.brep, &face_of_polygon);
+    EXPECT_EQ(CheckBRepMesh(result.exact.brep, mesh, face_of_polygon), "")
+        << name;
+    ++count;
+  });
+  EXPECT_EQ(count, 6);
+}
+
 // The B-rep's faces rendered back into the ten ABW images of ../shared,
 // scored as SegComp scores a segmentation (tolerance 0.8): issue 4 asks for
 // 0.88 of the true regions (169 of 192 today).

@@ -113,7 +113,8 @@ struct ExactStageResult {
     std::vector<CandidateVertex> vertices;  // of its arrangement, classed
     // Kept components left out of the B-rep because a corner of theirs is
     // not in front of the camera on the face's plane (a plane seen nearly
-    // edge-on, whose cells reach past its horizon).
+    // edge-on, whose cells reach past its horizon), or because their loops,
+    // rounded to the B-rep's image points, are not simple polygons.
     int dropped_components = 0;
   };
   int snapped_planes = 0;  // planes moved to meet a cluster's point

@@ -77,8 +77,9 @@ void RegisterReconstruct(CLI::App& app) {
     for (const auto& face : result.exact.faces) {
       if (face.dropped_components > 0) {
         std::fprintf(stderr,
-                     "%s: warning: region %d: %d part(s) left out, a corner "
-                     "is not in front of the camera on its plane\n",
+                     "%s: warning: region %d: %d part(s) left out (seen "
+                     "nearly edge-on: a corner not in front of the camera, "
+                     "or loops not simple once rounded)\n",
                      depth_path.c_str(), face.label, face.dropped_components);
       }
     }

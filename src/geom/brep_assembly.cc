@@ -6,9 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "geom/exact_geometry.h"
+#include "geom/rounded_loops.h"
 
 namespace rangebrep {
 
@@ -140,6 +142,17 @@ class Assembler {
       }
       out.loops.push_back(std::move(ids));
     }
+    // The B-rep's image points are these rounded once: they must still
+    // make simple loops (the mesh writer triangulates them).
+    std::vector<std::vector<Eigen::Vector2d>> rounded;
+    for (const ImageLoop* loop : loops) {
+      rounded.emplace_back();
+      for (const Point2& p : loop->points) {
+        rounded.back().emplace_back(CGAL::to_double(p.x()),
+                                    CGAL::to_double(p.y()));
+      }
+    }
+    if (!RoundedLoopsAreSimple(rounded)) return false;
     for (IdLoop& loop : out.loops) {
       for (int& v : loop.vertices) {
         const auto& [p, uv] = added[-1 - v];
@@ -308,6 +321,30 @@ class Assembler {
   std::vector<IdFace> faces_;
 };
 
+// The region labels of faces whose loops run along one edge in the same
+// direction as another face's.
+std::vector<int> FacesSharingAnEdgeOneWay(const BRep& brep) {
+  std::map<std::pair<int, int>, int> face_of_edge;
+  std::set<int> out;
+  for (const BRepFace& face : brep.faces) {
+    std::vector<const BRepLoop*> loops = {&face.outer};
+    for (const BRepLoop& hole : face.holes) loops.push_back(&hole);
+    for (const BRepLoop* loop : loops) {
+      const size_t n = loop->vertices.size();
+      for (size_t k = 0; k < n; ++k) {
+        const std::pair<int, int> edge(loop->vertices[k],
+                                       loop->vertices[(k + 1) % n]);
+        const auto [it, added] = face_of_edge.emplace(edge, face.region_label);
+        if (!added && it->second != face.region_label) {
+          out.insert(it->second);
+          out.insert(face.region_label);
+        }
+      }
+    }
+  }
+  return std::vector<int>(out.begin(), out.end());
+}
+
 }  // namespace
 }  // namespace geom
 
@@ -336,7 +373,6 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
                          CGAL::to_double(line.line.c())),
          line.extent[0], line.extent[1]});
   }
-  Assembler assembler(input, camera, planes, lines);
   const std::vector<PixelBox> boxes = FaceBoxes(input);
   const int faces = static_cast<int>(input.faces.size());
   std::vector<FaceArrangement> arrangements;
@@ -351,29 +387,45 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
   for (int f = 0; f < faces; ++f) {
     bool overlaps = false;
     for (const FaceArrangement::Contested& cell : arrangements[f].contested) {
-      for (int other : cell.others) {
-        overlaps = overlaps || Covers(claimed[other], cell.inside);
-      }
+      overlaps = overlaps || Covers(claimed[cell.other], cell.inside);
     }
     if (overlaps) {
       arrangements[f] =
           ArrangeFace(input, f, boxes[f], lines, options, &claimed);
     }
   }
-  for (int f = 0; f < faces; ++f) {
-    const FaceArrangement& arrangement = arrangements[f];
-    ExactStageResult::FaceReport report;
-    report.label = input.faces[f].label;
-    report.candidate_lines = static_cast<int>(lines.per_face[f].size());
-    report.cells = arrangement.cells;
-    report.kept_cells = arrangement.kept_cells;
-    report.vertices = arrangement.vertices;
-    for (const ImageFace& component : arrangement.components) {
-      report.dropped_components += !assembler.AddFace(f, component);
+  auto assemble = [&] {
+    Assembler assembler(input, camera, planes, lines);
+    result.faces.clear();
+    for (int f = 0; f < faces; ++f) {
+      const FaceArrangement& arrangement = arrangements[f];
+      ExactStageResult::FaceReport report;
+      report.label = input.faces[f].label;
+      report.candidate_lines = static_cast<int>(lines.per_face[f].size());
+      report.cells = arrangement.cells;
+      report.kept_cells = arrangement.kept_cells;
+      report.vertices = arrangement.vertices;
+      for (const ImageFace& component : arrangement.components) {
+        report.dropped_components += !assembler.AddFace(f, component);
+      }
+      result.faces.push_back(report);
     }
-    result.faces.push_back(report);
+    return assembler.Finish();
+  };
+  result.brep = assemble();
+  // Two faces that still run along one edge the same way overlap beside it
+  // (a cell across a roof line that the other face covers only near one
+  // end): those faces are arranged strictly, and the B-rep assembled again.
+  const std::vector<int> overlapping = FacesSharingAnEdgeOneWay(result.brep);
+  if (!overlapping.empty()) {
+    const std::map<int, int> index_of_label = FaceIndexOfLabel(input);
+    for (int label : overlapping) {
+      const int f = index_of_label.at(label);
+      arrangements[f] = ArrangeFace(input, f, boxes[f], lines, options,
+                                    &claimed, /*strict=*/true);
+    }
+    result.brep = assemble();
   }
-  result.brep = assembler.Finish();
   result.milliseconds = std::chrono::duration<double, std::milli>(
                             std::chrono::steady_clock::now() - start)
                             .count();

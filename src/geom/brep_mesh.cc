@@ -11,8 +11,10 @@
 #include <cstdio>
 #include <list>
 #include <map>
+#include <stdexcept>
 
 #include "geom/cgal_lock.h"
+#include "geom/rounded_loops.h"
 #include "rangebrep/brep.h"
 
 namespace rangebrep {
@@ -84,6 +86,13 @@ std::vector<std::vector<int>> SplitFace(const BRep& brep, const BRepFace& face,
                             handle[loop->vertices[(k + 1) % n]]);
     }
   }
+  // Crossing constraints add vertices, coincident points merge them: the
+  // exact stage leaves out such faces (RoundedLoopsAreSimple), so this is a
+  // B-rep from elsewhere.
+  if (cdt.number_of_vertices() != handle.size()) {
+    throw std::invalid_argument(
+        "BRepToMesh: a face's loops are not simple polygons in the image");
+  }
   MarkNesting(&cdt);
   // Polygons as CCW (image axes) cycles; start with the triangles inside.
   std::vector<std::vector<int>> polygons;
@@ -154,6 +163,40 @@ std::vector<std::vector<int>> SplitFace(const BRep& brep, const BRepFace& face,
 }
 
 }  // namespace
+
+namespace geom {
+
+bool RoundedLoopsAreSimple(
+    const std::vector<std::vector<Eigen::Vector2d>>& loops) {
+  const std::lock_guard<std::recursive_mutex> hold(CgalLock());
+  Cdt cdt;
+  std::map<std::pair<double, double>, Cdt::Vertex_handle> handle;
+  std::vector<std::vector<Cdt::Vertex_handle>> handles;
+  for (const auto& loop : loops) {
+    handles.emplace_back();
+    for (const Eigen::Vector2d& uv : loop) {
+      auto [it, added] = handle.try_emplace({uv.x(), uv.y()});
+      if (added) it->second = cdt.insert(Epick::Point_2(uv.x(), uv.y()));
+      handles.back().push_back(it->second);
+    }
+    // Within a loop, no point twice (two exact points rounded to one).
+    std::vector<Cdt::Vertex_handle> sorted = handles.back();
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+      return false;
+    }
+  }
+  for (const auto& loop : handles) {
+    if (loop.size() < 3) return false;
+    for (size_t k = 0; k < loop.size(); ++k) {
+      cdt.insert_constraint(loop[k], loop[(k + 1) % loop.size()]);
+    }
+  }
+  // Crossing edges, or a point on another loop's edge, add vertices.
+  return cdt.number_of_vertices() == handle.size();
+}
+
+}  // namespace geom
 
 PolygonMesh BRepToMesh(const BRep& brep, std::vector<int>* face_of_polygon,
                        bool triangulate) {

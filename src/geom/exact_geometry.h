@@ -122,11 +122,11 @@ struct ImageFace {
 struct FaceArrangement {
   std::vector<ImageFace> components;
   // Kept cells across one of its roof lines when no other faces' unions
-  // were given to check them against: a point inside each, and the faces
-  // on the lines' other sides.
+  // were given to check them against: a point inside one beside the line,
+  // and the face on the line's other side.
   struct Contested {
     Point2 inside;
-    std::vector<int> others;
+    int other;
   };
   std::vector<Contested> contested;
   int cells = 0;
@@ -147,11 +147,13 @@ bool Covers(const std::vector<ImageFace>& components, const Point2& point);
 // The face's exact Arrangement_2 of its candidate lines, cells kept by the
 // support of the face's pixels ("compare"), their union's loops. claimed,
 // when given, holds every face's components from a first pass: a kept cell
-// across a roof line that the face on the other side covers is dropped.
+// across a roof line that the face on the other side covers beside the
+// line's middle (strict: or near either end) is dropped.
 FaceArrangement ArrangeFace(
     const ExactStageInput& input, int face, const PixelBox& box,
     const CandidateLines& lines, const ExactStageOptions& options,
-    const std::vector<std::vector<ImageFace>>* claimed = nullptr);
+    const std::vector<std::vector<ImageFace>>* claimed = nullptr,
+    bool strict = false);
 
 // The exact value of x as "p/q" (or "p") in lowest terms, and rounded once
 // to the nearest double.

@@ -117,28 +117,24 @@ void DecideSmallCells(Arrangement* arr) {
   }
 }
 
-// The cells of face i's arrangement that meet one of its roof lines (i, j),
-// within the line's supported extent, from j's side, each with those j:
-// along the extent j lies on one side and i on the other, so a cell there
-// is a sliver between the fitted line and the pixels' border.
-std::map<Arrangement::Face_handle, std::vector<int>> CellsAcrossRoofLines(
+// Where a cell of face i's arrangement meets one of its roof lines (i, j)
+// from j's side: the other face, the midpoint of the edge there, and
+// whether it is within the line's supported extent. Along the extent j
+// lies on one side and i on the other (the pixels there say which).
+struct Across {
+  int other;
+  Point2 source, target;  // of the edge
+  bool in_extent;
+};
+std::map<Arrangement::Face_handle, std::vector<Across>> CellsAcrossRoofLines(
     const CandidateLines& lines, int face, Arrangement* arr) {
-  std::map<Arrangement::Face_handle, std::vector<int>> across;
+  std::map<Arrangement::Face_handle, std::vector<Across>> across;
   for (auto edge = arr->edges_begin(); edge != arr->edges_end(); ++edge) {
     for (int id : edge->curve().data()) {
       if (id < 0) continue;
       const CandidateLine& line = lines.lines[id];
       if (line.kind != LineKind::kRoof || line.side_a == 0) continue;
       if (line.face_a != face && line.face_b != face) continue;
-      // The edge's midpoint within the extent.
-      const Eigen::Vector2d mid(
-          0.5 * (CGAL::to_double(edge->source()->point().x()) +
-                 CGAL::to_double(edge->target()->point().x())),
-          0.5 * (CGAL::to_double(edge->source()->point().y()) +
-                 CGAL::to_double(edge->target()->point().y())));
-      const Eigen::Vector2d along = line.extent[1] - line.extent[0];
-      const double t = along.dot(mid - line.extent[0]);
-      if (t < 0 || t > along.squaredNorm()) continue;
       const int own_side = line.face_a == face ? line.side_a : -line.side_a;
       // A halfedge's face is on its left: the sign of the line there is
       // that of its normal (a, b) against the direction turned left.
@@ -148,11 +144,16 @@ std::map<Arrangement::Face_handle, std::vector<int>> CellsAcrossRoofLines(
           CGAL::sign(line.line.b() * d.x() - line.line.a() * d.y());
       const auto far_side = left_sign == own_side ? edge->twin() : edge;
       if (far_side->face()->is_unbounded()) continue;
-      std::vector<int>& others = across[far_side->face()];
-      const int other = line.face_a == face ? line.face_b : line.face_a;
-      if (std::find(others.begin(), others.end(), other) == others.end()) {
-        others.push_back(other);
-      }
+      const Point2 mid =
+          CGAL::midpoint(edge->source()->point(), edge->target()->point());
+      const Eigen::Vector2d mid_uv(CGAL::to_double(mid.x()),
+                                   CGAL::to_double(mid.y()));
+      const Eigen::Vector2d along = line.extent[1] - line.extent[0];
+      const double t = along.dot(mid_uv - line.extent[0]);
+      across[far_side->face()].push_back(
+          {line.face_a == face ? line.face_b : line.face_a,
+           edge->source()->point(), edge->target()->point(),
+           t >= 0 && t <= along.squaredNorm()});
     }
   }
   return across;
@@ -361,7 +362,7 @@ void ClassifyVertices(const ExactStageInput& input, int label,
 // rect that is not the image border (the rectangle was too small).
 bool ArrangeIn(const ExactStageInput& input, int face,
                const CandidateLines& lines, const ExactStageOptions& options,
-               const std::vector<std::vector<ImageFace>>* claimed,
+               const std::vector<std::vector<ImageFace>>* claimed, bool strict,
                const Rect& rect, const Rect& image, FaceArrangement* out) {
   const int label = input.faces[face].label;
   std::vector<Curve> segments;
@@ -418,20 +419,23 @@ bool ArrangeIn(const ExactStageInput& input, int face,
   // Small cells have too few pixels to say whose they are; across a roof
   // line the line says it.
   const auto across = CellsAcrossRoofLines(lines, face, &arr);
-  for (const auto& [cell, others] : across) {
-    if (cell->data() == -1) cell->set_data(0);
+  for (const auto& [cell, places] : across) {
+    for (const Across& place : places) {
+      if (place.in_extent && cell->data() == -1) cell->set_data(0);
+    }
   }
   DecideSmallCells(&arr);
-  // A kept cell across a roof line that the face on the other side keeps
-  // too (its arrangement has no line through the sliver, so its cell there
-  // is larger) would make the faces overlap: the roof line, which the
-  // border supports there, gives it to the other face. A kept cell across
-  // that the other face does not keep stays: a region may wrap round the
-  // end of a roof line's support.
+  // A kept cell across a roof line where the face on the other side keeps
+  // the ground beside the line too (its arrangement has no line through the
+  // sliver, so its cell there is larger) would make the faces overlap and
+  // share that edge in one direction: it goes to the other face. A kept
+  // cell across where the other face is not stays: a region may wrap round
+  // the end of the other face.
   out->contested.clear();
-  for (const auto& [cell, others] : across) {
+  for (const auto& [cell, places] : across) {
     if (cell->data() != 1) continue;
-    // Cells are convex: the mean of the corners is inside.
+    // Cells are convex: the mean of the corners is inside, and so is a
+    // point a little way from an edge's midpoint towards it.
     FT u(0), v(0);
     int n = 0;
     auto edge = cell->outer_ccb();
@@ -440,15 +444,20 @@ bool ArrangeIn(const ExactStageInput& input, int face,
       v += edge->source()->point().y();
       ++n;
     } while (++edge != cell->outer_ccb());
-    const Point2 inside(u / n, v / n);
-    if (claimed == nullptr) {
-      out->contested.push_back({inside, others});
-      continue;
-    }
-    for (int other : others) {
-      if (Covers((*claimed)[other], inside)) {
-        cell->set_data(0);
-        break;
+    const Point2 centre(u / n, v / n);
+    // Beside the edge's middle; strict, also near both ends (the other face
+    // may cover only part of it; then the whole cell goes).
+    for (const Across& place : places) {
+      for (const FT& t :
+           strict ? std::vector<FT>{FT(1) / 64, FT(1) / 2, FT(63) / 64}
+                  : std::vector<FT>{FT(1) / 2}) {
+        const Point2 on = place.source + (place.target - place.source) * t;
+        const Point2 beside = on + (centre - on) / FT(1024);
+        if (claimed == nullptr) {
+          out->contested.push_back({beside, place.other});
+        } else if (Covers((*claimed)[place.other], beside)) {
+          cell->set_data(0);
+        }
       }
     }
   }
@@ -508,10 +517,11 @@ std::vector<PixelBox> FaceBoxes(const ExactStageInput& input) {
   return out;
 }
 
-FaceArrangement ArrangeFace(
-    const ExactStageInput& input, int face, const PixelBox& box,
-    const CandidateLines& lines, const ExactStageOptions& options,
-    const std::vector<std::vector<ImageFace>>* claimed) {
+FaceArrangement ArrangeFace(const ExactStageInput& input, int face,
+                            const PixelBox& box, const CandidateLines& lines,
+                            const ExactStageOptions& options,
+                            const std::vector<std::vector<ImageFace>>* claimed,
+                            bool strict) {
   FaceArrangement out;
   if (box.u1 < 0) return out;  // no pixels
   const Rect image(Point2(-0.5, -0.5),
@@ -525,11 +535,12 @@ FaceArrangement ArrangeFace(
                            std::max(box.v0 - margin, 0) - 0.5),
                     Point2(std::min(box.u1 + margin, input.width - 1) + 0.5,
                            std::min(box.v1 + margin, input.height - 1) + 0.5));
-    if (ArrangeIn(input, face, lines, options, claimed, near, image, &out)) {
+    if (ArrangeIn(input, face, lines, options, claimed, strict, near, image,
+                  &out)) {
       return out;
     }
   }
-  ArrangeIn(input, face, lines, options, claimed, image, image, &out);
+  ArrangeIn(input, face, lines, options, claimed, strict, image, image, &out);
   return out;
 }
 
