@@ -146,7 +146,8 @@ TEST(ReconstructionScenes, SharedScenes) {
 // Scenes a sweep of random scenes found the reconstruction failing on
 // (tests/scenes/): a face seen edge-on whose loops crossed once rounded (a
 // crash in the mesh writer), and faces that overlapped beside a roof line
-// (an invalid mesh). Each must now give a valid mesh.
+// (an invalid mesh), a loop touching itself where it goes straight on (a
+// vertex twice in one polygon). Each must now give a valid mesh.
 TEST(ReconstructionScenes, HardScenesGiveValidMeshes) {
   TempDir dir;
   const std::string scenes =
@@ -167,7 +168,7 @@ TEST(ReconstructionScenes, HardScenesGiveValidMeshes) {
         << name;
     ++count;
   });
-  EXPECT_EQ(count, 6);
+  EXPECT_EQ(count, 7);
 }
 
 // The B-rep's faces rendered back into the ten ABW images of ../shared,

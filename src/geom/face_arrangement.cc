@@ -203,13 +203,17 @@ ImageLoop ReadLoop(Arrangement::Ccb_halfedge_const_circulator first,
     vertices.push_back(edge->source());
     lines.push_back(EdgeLine(edge));
   } while (++edge != first);
+  // A vertex the loop passes twice stays even where it goes straight on
+  // (the loop touches itself there, SplitAtPinches cuts it).
+  std::map<const void*, int> visits;
+  for (const auto& vertex : vertices) ++visits[&*vertex];
   // Reversed: point k of the loop is followed by the edge that led into it.
   ImageLoop loop;
   ids->clear();
   const size_t n = vertices.size();
   for (size_t k = n; k-- > 0;) {
     const int in = lines[(k + n - 1) % n], out = lines[k];
-    if (in == out && in >= 0) continue;
+    if (in == out && in >= 0 && visits[&*vertices[k]] == 1) continue;
     loop.points.push_back(vertices[k]->point());
     loop.line.push_back(in);
     ids->push_back(&*vertices[k]);
