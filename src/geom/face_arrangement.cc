@@ -159,13 +159,16 @@ std::map<Arrangement::Face_handle, std::vector<Across>> CellsAcrossRoofLines(
   return across;
 }
 
+// Whether a point lies strictly inside a simple loop (exact).
+bool Inside(const ImageLoop& loop, const Point2& point) {
+  return CGAL::bounded_side_2(loop.points.begin(), loop.points.end(), point,
+                              Kernel()) == CGAL::ON_BOUNDED_SIDE;
+}
+
 }  // namespace
 
 bool Covers(const std::vector<ImageFace>& components, const Point2& point) {
-  auto inside = [&](const ImageLoop& loop) {
-    return CGAL::bounded_side_2(loop.points.begin(), loop.points.end(), point,
-                                Kernel()) == CGAL::ON_BOUNDED_SIDE;
-  };
+  auto inside = [&](const ImageLoop& loop) { return Inside(loop, point); };
   for (const ImageFace& component : components) {
     if (!inside(component.outer)) continue;
     bool in_hole = false;
@@ -293,9 +296,7 @@ void ReadComponents(Arrangement::Face_const_handle cell,
     const Point2 inside = CGAL::midpoint(hole.points[0], hole.points[1]);
     size_t owner = first;
     for (size_t c = first; c < out->size(); ++c) {
-      const std::vector<Point2>& outer = (*out)[c].outer.points;
-      if (CGAL::bounded_side_2(outer.begin(), outer.end(), inside, Kernel()) ==
-          CGAL::ON_BOUNDED_SIDE) {
+      if (Inside((*out)[c].outer, inside)) {
         owner = c;
         break;
       }
