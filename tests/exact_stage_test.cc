@@ -366,5 +366,65 @@ TEST(ExactStage, OccludedFacesEndAtTheOccludersOutline) {
   }
 }
 
+// A strip three pixels wide behind a nearer face, as a stair's tread is
+// behind the step before it: the Hough line of the nearer face's outline
+// can cross the band of close parallel edges at a slightly wrong angle,
+// within a few pixels of much of the border. The line fitted to the
+// border still bounds both faces, so the strip keeps its whole length.
+TEST(ExactStage, StripBesideAJumpLineThatCrossesItKeepsItsLength) {
+  const int w = 120, h = 60;
+  ExactStageInput in;
+  in.camera = OrthoCamera(w, h);
+  in.width = w;
+  in.height = h;
+  in.labels.assign(w * h, 0);
+  // The border of near face 1 and far face 2: v = 20.5 + 0.2 u - 0.5.
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const double border = 20.0 + 0.2 * u;
+      in.labels[v * w + u] = v >= border ? 1 : v >= border - 3.0 ? 2 : 0;
+    }
+  }
+  ExactStageInput::Face near_face, far_face;
+  near_face.label = 1;
+  near_face.d = -100.0;  // z = 100
+  far_face.label = 2;
+  far_face.d = -200.0;  // z = 200
+  for (int l : in.labels) {
+    near_face.pixel_count += l == 1;
+    far_face.pixel_count += l == 2;
+  }
+  in.faces = {near_face, far_face};
+  RegionAdjacency adjacency;
+  adjacency.label_a = 1;
+  adjacency.label_b = 2;
+  adjacency.kind = BorderKind::kJump;
+  adjacency.border_pixels = w;
+  in.adjacency = {adjacency};
+  // The strip's far edge, against no data, half a pixel beyond its pixels;
+  // the near face's outline at 1/30 too shallow a slope, crossing the strip
+  // (within 3 pixels of the border for three quarters of it).
+  ExactStageInput::Line far_edge, crossing;
+  far_edge.line_uv = {0.2, -1.0, 16.5};
+  far_edge.face_label = 2;
+  crossing.line_uv = {0.2 - 1.0 / 30.0, -1.0, 19.5};
+  crossing.face_label = 1;
+  in.jump_lines = {far_edge, crossing};
+
+  const ExactStageResult result = BuildBRep(in);
+  std::vector<int> face_of_polygon;
+  const PolygonMesh mesh = BRepToMesh(result.brep, &face_of_polygon);
+  EXPECT_EQ(CheckBRepMesh(result.brep, mesh, face_of_polygon), "");
+  const std::vector<int> back = RenderBRepLabels(result.brep, in.camera);
+  int strip = 0, strip_seen = 0;
+  for (size_t i = 0; i < in.labels.size(); ++i) {
+    if (in.labels[i] != 2) continue;
+    ++strip;
+    strip_seen +=
+        back[i] > 0 && result.brep.faces[back[i] - 1].region_label == 2;
+  }
+  EXPECT_GE(strip_seen, strip * 95 / 100) << strip_seen << " of " << strip;
+}
+
 }  // namespace
 }  // namespace rangebrep::testing

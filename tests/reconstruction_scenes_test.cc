@@ -75,13 +75,14 @@ int Score(const std::string& prefix, Totals* totals) {
 // a change can only make them better. two_on_floor: the slab's side face
 // (1.8 pixels wide) is not segmented, and a pyramid face seen nearly edge-on
 // whose cells near the apex go wrong. Shared stairs: the treads are strips
-// one to two pixels wide behind the step before them; hull12: a face the
+// three pixels wide behind the step before them, and the Hough line along
+// the far one crosses the band of edges; hull12: a face the
 // segmentation merges with its neighbour, and a strip whose border with the
 // next face lies a pixel off their roof line, so the sliver between them
 // goes to the neighbour (the faces must not overlap).
 const std::map<std::string, int> kBundledShortfall = {{"two_on_floor", 1}};
 const std::map<std::string, int> kSharedShortfall = {
-    {"two_on_floor", 2}, {"hull12", 2}, {"stairs", 2}};
+    {"two_on_floor", 2}, {"hull12", 2}, {"stairs", 1}};
 
 void ExpectTotals(const Totals& totals, double min_recall) {
   ASSERT_GT(totals.corners, 0);

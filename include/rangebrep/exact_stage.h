@@ -64,8 +64,8 @@ struct ExactStageOptions {
   int border_gap_px = 4;
   double roof_support_px = 3.0;
   double min_roof_support = 0.3;
-  // Adjacent regions with no candidate line along their border get the
-  // line fitted to it when it has at least this many samples, all within
+  // Adjacent regions with no roof line along their border get the line
+  // fitted to it when it has at least this many samples, all within
   // roof_support_px of the line (0 = never).
   int min_border_line_samples = 10;
   // A candidate line farther than this from every border pixel of a face,

@@ -354,11 +354,14 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
       AddUnique(out.lines, id, &out.per_face[n]);
     }
   }
-  // Two adjacent regions with no candidate line along their border (no roof
-  // line passed "compare", no jump line was found there) would each reach
-  // into the other's cells: the line fitted to their border separates them,
-  // when the border is straight. It is a jump edge of both (their planes do
-  // not meet there).
+  // Two adjacent regions with no roof line along their border (none passed
+  // "compare") would each reach into the other's cells: the line fitted to
+  // their border separates them, when the border is straight. It is a jump
+  // edge of both (their planes do not meet there). A jump line near the
+  // border does not make it redundant: Hough voting across a band of close
+  // parallel edges (a flight of stairs seen edge-on) can peak on a line
+  // that crosses the band, and the thin faces between lose their length.
+  // The arrangement keeps whichever lines the pixels support.
   for (const RegionAdjacency& adjacency : input.adjacency) {
     const auto a = index_of_label.find(adjacency.label_a);
     const auto b = index_of_label.find(adjacency.label_b);
@@ -368,7 +371,7 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
     bool separated = false;
     for (int face : {a->second, b->second}) {
       for (int id : out.per_face[face]) {
-        separated = separated || (out.lines[id].kind != LineKind::kBorder &&
+        separated = separated || (out.lines[id].kind == LineKind::kRoof &&
                                   BorderFollows(out.lines[id].line,
                                                 samples->second, options));
       }
