@@ -426,5 +426,71 @@ TEST(ExactStage, StripBesideAJumpLineThatCrossesItKeepsItsLength) {
   EXPECT_GE(strip_seen, strip * 95 / 100) << strip_seen << " of " << strip;
 }
 
+// The same strip beginning halfway along, against missing data, in an edge
+// too short for any line: its cell runs on along its lines to the image
+// border. Arranged again with its pixel box, it ends where its pixels do.
+TEST(ExactStage, StripEndingWithNoLineOfItsOwnEndsAtItsPixels) {
+  const int w = 120, h = 60;
+  ExactStageInput in;
+  in.camera = OrthoCamera(w, h);
+  in.width = w;
+  in.height = h;
+  in.labels.assign(w * h, 0);
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const double border = 20.0 + 0.2 * u;
+      in.labels[v * w + u] = v >= border                    ? 1
+                             : v >= border - 3.0 && u >= 40 ? 2
+                                                            : 0;
+    }
+  }
+  ExactStageInput::Face near_face, far_face;
+  near_face.label = 1;
+  near_face.d = -100.0;
+  far_face.label = 2;
+  far_face.d = -200.0;
+  for (int l : in.labels) {
+    near_face.pixel_count += l == 1;
+    far_face.pixel_count += l == 2;
+  }
+  in.faces = {near_face, far_face};
+  RegionAdjacency adjacency;
+  adjacency.label_a = 1;
+  adjacency.label_b = 2;
+  adjacency.kind = BorderKind::kJump;
+  adjacency.border_pixels = w - 40;
+  in.adjacency = {adjacency};
+  ExactStageInput::Line far_edge;
+  far_edge.line_uv = {0.2, -1.0, 16.5};
+  far_edge.face_label = 2;
+  in.jump_lines = {far_edge};
+
+  // The strip's pixels it covers, and the pixels it covers left of them.
+  auto strip_seen = [&](const ExactStageOptions& options) {
+    const ExactStageResult result = BuildBRep(in, options);
+    std::vector<int> face_of_polygon;
+    const PolygonMesh mesh = BRepToMesh(result.brep, &face_of_polygon);
+    EXPECT_EQ(CheckBRepMesh(result.brep, mesh, face_of_polygon), "");
+    const std::vector<int> back = RenderBRepLabels(result.brep, in.camera);
+    std::pair<int, int> seen(0, 0);
+    for (size_t i = 0; i < in.labels.size(); ++i) {
+      if (back[i] == 0 || result.brep.faces[back[i] - 1].region_label != 2) {
+        continue;
+      }
+      if (in.labels[i] == 2) ++seen.first;
+      if (static_cast<int>(i) % w < 39) ++seen.second;
+    }
+    return seen;
+  };
+  const auto [own, beyond] = strip_seen(ExactStageOptions());
+  EXPECT_GE(own, far_face.pixel_count * 95 / 100);
+  EXPECT_EQ(beyond, 0);
+  // Without the box the strip reaches over the missing data to the border.
+  ExactStageOptions no_box;
+  no_box.box_below_coverage = 0.0;
+  no_box.box_above_foreign = 1e9;
+  EXPECT_GE(strip_seen(no_box).second, 60);
+}
+
 }  // namespace
 }  // namespace rangebrep::testing

@@ -73,16 +73,13 @@ int Score(const std::string& prefix, Totals* totals) {
 
 // Scenes where a large face is not found yet, and how many: held there, so
 // a change can only make them better. two_on_floor: the slab's side face
-// (1.8 pixels wide) is not segmented, and a pyramid face seen nearly edge-on
-// whose cells near the apex go wrong. Shared stairs: the treads are strips
-// three pixels wide behind the step before them, and the Hough line along
-// the far one crosses the band of edges; hull12: a face the
+// (1.8 pixels wide) is not segmented; hull12: a face the
 // segmentation merges with its neighbour, and a strip whose border with the
 // next face lies a pixel off their roof line, so the sliver between them
 // goes to the neighbour (the faces must not overlap).
 const std::map<std::string, int> kBundledShortfall = {{"two_on_floor", 1}};
 const std::map<std::string, int> kSharedShortfall = {
-    {"two_on_floor", 2}, {"hull12", 2}, {"stairs", 1}};
+    {"two_on_floor", 1}, {"hull12", 2}};
 
 void ExpectTotals(const Totals& totals, double min_recall) {
   ASSERT_GT(totals.corners, 0);
@@ -128,8 +125,8 @@ TEST(ReconstructionScenes, BundledScenes) {
   });
   EXPECT_GE(scenes, 14);
   EXPECT_GE(totals.big_correct, totals.big_faces - 2);
-  // 152 of 163 today; issue 4 asks for 0.95.
-  ExpectTotals(totals, 0.93);
+  // 154 of 162 today; issue 4 asks for 0.95.
+  ExpectTotals(totals, 0.94);
 }
 
 TEST(ReconstructionScenes, SharedScenes) {
@@ -139,16 +136,19 @@ TEST(ReconstructionScenes, SharedScenes) {
     ExpectMissed(kSharedShortfall, name, Score(scenes + "/" + name, &totals));
   });
   EXPECT_GT(totals.big_faces, 40);
-  // 98 of 107 today (stairs and two_on_floor lose corners with their thin
-  // faces); issue 4 asks for 0.95.
-  ExpectTotals(totals, 0.91);
+  // 101 of 107 today; issue 4 asks for 0.95.
+  ExpectTotals(totals, 0.93);
 }
 
 // Scenes a sweep of random scenes found the reconstruction failing on
 // (tests/scenes/): a face seen edge-on whose loops crossed once rounded (a
 // crash in the mesh writer), and faces that overlapped beside a roof line
 // (an invalid mesh), a loop touching itself where it goes straight on (a
-// vertex twice in one polygon). Each must now give a valid mesh.
+// vertex twice in one polygon); and, once faces could be arranged again
+// with their pixel box, a face's tip past a three-face vertex in the wedge
+// of the other two, a sliver between a box side and nearly the same line,
+// and a small face running along a neighbour's edge the same way. Each
+// must now give a valid mesh.
 TEST(ReconstructionScenes, HardScenesGiveValidMeshes) {
   TempDir dir;
   const std::string scenes =
@@ -169,12 +169,12 @@ TEST(ReconstructionScenes, HardScenesGiveValidMeshes) {
         << name;
     ++count;
   });
-  EXPECT_EQ(count, 7);
+  EXPECT_EQ(count, 10);
 }
 
 // The B-rep's faces rendered back into the ten ABW images of ../shared,
 // scored as SegComp scores a segmentation (tolerance 0.8): issue 4 asks for
-// 0.88 of the true regions (169 of 192 today).
+// 0.88 of the true regions (170 of 192 today).
 TEST(ReconstructionScenes, AbwImages) {
   RANGEBREP_REQUIRE_SHARED(abw, "abw");
   int correct = 0, truth = 0, images = 0;

@@ -84,6 +84,23 @@ struct ExactStageOptions {
   // A boundary corner is valid I when a pixel of the face lies within this
   // many pixels of it.
   double corner_reach_px = 3.0;
+  // A face whose kept cells hold less than box_below_coverage of its
+  // pixels, or other pixels (others', unlabelled) more than
+  // box_above_foreign times its pixel count, is arranged again with the
+  // rectangle along its pixels' principal axes, box_margin_px beyond their
+  // outermost centres, among its candidate lines, and kept so if that
+  // holds more of its pixels less the others, by box_min_gain of its pixel
+  // count. A thin face's cell may have
+  // no line of its own to close it (it ends against missing data in an
+  // edge too short for the Hough transform), and a face whose lines do not
+  // all pass "compare" may reach beyond its pixels.
+  double box_below_coverage = 0.9;
+  double box_above_foreign = 0.1;
+  double box_margin_px = 0.5;
+  double box_min_gain = 0.01;
+  // Components of a face's union smaller than this (square pixels) are
+  // slivers between nearly coincident lines, and left out.
+  double min_component_area_px = 1.0;
   void Check() const;  // throws std::invalid_argument naming the field
 };
 

@@ -95,6 +95,21 @@ void ExactStageOptions::Check() const {
   if (!(snap_px >= 0 && snap_px <= 100)) {
     throw std::invalid_argument("exact stage: snap_px not in [0, 100]");
   }
+  if (!(box_below_coverage >= 0 && box_below_coverage <= 1)) {
+    throw std::invalid_argument(
+        "exact stage: box_below_coverage not in [0, 1]");
+  }
+  if (!(box_above_foreign >= 0) || !(box_min_gain >= 0)) {
+    throw std::invalid_argument(
+        "exact stage: box_above_foreign or box_min_gain < 0");
+  }
+  if (!(box_margin_px >= 0 && box_margin_px <= 100)) {
+    throw std::invalid_argument("exact stage: box_margin_px not in [0, 100]");
+  }
+  if (!(min_component_area_px >= 0 && min_component_area_px <= 1e6)) {
+    throw std::invalid_argument(
+        "exact stage: min_component_area_px not in [0, 1e6]");
+  }
 }
 
 namespace geom {
@@ -321,11 +336,16 @@ class Assembler {
   std::vector<IdFace> faces_;
 };
 
-// The region labels of faces whose loops run along one edge in the same
-// direction as another face's.
-std::vector<int> FacesSharingAnEdgeOneWay(const BRep& brep) {
+// An edge two faces' loops run along in the same direction: they overlap
+// on its left.
+struct OneWayEdge {
+  int first_label, second_label;
+  Eigen::Vector2d from_uv, to_uv;
+};
+
+std::vector<OneWayEdge> EdgesRunOneWay(const BRep& brep) {
   std::map<std::pair<int, int>, int> face_of_edge;
-  std::set<int> out;
+  std::vector<OneWayEdge> out;
   for (const BRepFace& face : brep.faces) {
     std::vector<const BRepLoop*> loops = {&face.outer};
     for (const BRepLoop& hole : face.holes) loops.push_back(&hole);
@@ -336,13 +356,53 @@ std::vector<int> FacesSharingAnEdgeOneWay(const BRep& brep) {
                                        loop->vertices[(k + 1) % n]);
         const auto [it, added] = face_of_edge.emplace(edge, face.region_label);
         if (!added && it->second != face.region_label) {
-          out.insert(it->second);
-          out.insert(face.region_label);
+          out.push_back({it->second, face.region_label,
+                         brep.vertices[edge.first].uv,
+                         brep.vertices[edge.second].uv});
         }
       }
     }
   }
+  return out;
+}
+
+// The region labels of faces whose loops run along one edge in the same
+// direction as another face's.
+std::vector<int> FacesSharingAnEdgeOneWay(const BRep& brep) {
+  std::set<int> out;
+  for (const OneWayEdge& e : EdgesRunOneWay(brep)) {
+    out.insert(e.first_label);
+    out.insert(e.second_label);
+  }
   return std::vector<int>(out.begin(), out.end());
+}
+
+// Drops, for each edge two faces still run along one way, the components
+// of the face with fewer pixels that cover the ground just left of it (the
+// last resort that keeps faces from overlapping). Returns whether any went.
+bool DropOverlappingComponents(const ExactStageInput& input, const BRep& brep,
+                               std::vector<FaceArrangement>* arrangements) {
+  const std::map<int, int> index_of_label = FaceIndexOfLabel(input);
+  bool dropped = false;
+  for (const OneWayEdge& e : EdgesRunOneWay(brep)) {
+    const int a = index_of_label.at(e.first_label);
+    const int b = index_of_label.at(e.second_label);
+    const int f =
+        input.faces[a].pixel_count <= input.faces[b].pixel_count ? a : b;
+    // A point a 1/1024 of the edge's length left of its middle (the image's
+    // v axis points down: left seen from the sensor is (d.y, -d.x)).
+    const Eigen::Vector2d d = e.to_uv - e.from_uv;
+    const Eigen::Vector2d beside =
+        0.5 * (e.from_uv + e.to_uv) + Eigen::Vector2d(d.y(), -d.x()) / 1024;
+    std::vector<ImageFace>& components = (*arrangements)[f].components;
+    const Point2 point(beside.x(), beside.y());
+    for (size_t k = components.size(); k-- > 0;) {
+      if (!Covers({components[k]}, point)) continue;
+      components.erase(components.begin() + k);
+      dropped = true;
+    }
+  }
+  return dropped;
 }
 
 }  // namespace
@@ -379,6 +439,36 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
   for (int f = 0; f < faces; ++f) {
     arrangements.push_back(ArrangeFace(input, f, boxes[f], lines, options));
   }
+  // Faces whose kept cells miss some of their pixels, or take others', are
+  // arranged again with their pixel box.
+  std::vector<ArrangeRules> rules(faces);
+  std::vector<int> unclosed;
+  // (Kept so when the box's arrangement holds clearly more of the face's
+  // pixels less the others: exact inputs, whose kept cells are the face,
+  // keep their arrangement. Pixel centres on a line count on both sides.)
+  auto support = [](const FaceArrangement& a) {
+    return a.covered_pixels - a.foreign_pixels;
+  };
+  for (int f = 0; f < faces; ++f) {
+    const double pixels = input.faces[f].pixel_count;
+    if (arrangements[f].covered_pixels < options.box_below_coverage * pixels ||
+        arrangements[f].foreign_pixels > options.box_above_foreign * pixels) {
+      unclosed.push_back(f);
+    }
+  }
+  AddPixelBoxLines(input, unclosed, options.box_margin_px, &lines);
+  for (int f : unclosed) {
+    ArrangeRules boxed;
+    boxed.boxed = true;
+    FaceArrangement again =
+        ArrangeFace(input, f, boxes[f], lines, options, boxed);
+    if (support(again) >
+        support(arrangements[f]) +
+            options.box_min_gain * input.faces[f].pixel_count) {
+      arrangements[f] = std::move(again);
+      rules[f] = boxed;
+    }
+  }
   // Faces that kept a cell across a roof line that the face on its other
   // side covers too are arranged again, with the others' unions to give
   // such cells away (rare: thin slivers).
@@ -390,8 +480,9 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
       overlaps = overlaps || Covers(claimed[cell.other], cell.inside);
     }
     if (overlaps) {
+      rules[f].claimed = &claimed;
       arrangements[f] =
-          ArrangeFace(input, f, boxes[f], lines, options, &claimed);
+          ArrangeFace(input, f, boxes[f], lines, options, rules[f]);
     }
   }
   auto assemble = [&] {
@@ -421,10 +512,15 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
     const std::map<int, int> index_of_label = FaceIndexOfLabel(input);
     for (int label : overlapping) {
       const int f = index_of_label.at(label);
-      arrangements[f] = ArrangeFace(input, f, boxes[f], lines, options,
-                                    &claimed, /*strict=*/true);
+      rules[f].claimed = &claimed;
+      rules[f].strict = true;
+      arrangements[f] =
+          ArrangeFace(input, f, boxes[f], lines, options, rules[f]);
     }
     result.brep = assemble();
+    if (DropOverlappingComponents(input, result.brep, &arrangements)) {
+      result.brep = assemble();
+    }
   }
   result.milliseconds = std::chrono::duration<double, std::milli>(
                             std::chrono::steady_clock::now() - start)

@@ -89,6 +89,9 @@ struct CandidateLine {
 struct CandidateLines {
   std::vector<CandidateLine> lines;
   std::vector<std::vector<int>> per_face;  // line indices, per input face
+  // The sides of the pixel box of faces that need one (AddPixelBoxLines),
+  // per input face.
+  std::vector<std::vector<int>> box_per_face;
 };
 
 // Roof lines of roof-adjacent faces, jump lines of the face and of the
@@ -99,6 +102,16 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
                                   const std::vector<ExactPlane>& planes,
                                   const ExactCamera& camera,
                                   const ExactStageOptions& options);
+
+// The rectangle along the principal axes of each listed face's pixels,
+// margin_px beyond their outermost centres, as four jump lines of that face
+// (into box_per_face). Its own lines may leave a cell of a thin face open
+// along its length, reaching far through other faces' ground: where the
+// face ends against missing data or behind a nearer face in an edge too
+// short for the Hough transform, nothing else closes it.
+void AddPixelBoxLines(const ExactStageInput& input,
+                      const std::vector<int>& faces, double margin_px,
+                      CandidateLines* lines);
 
 // Where a roof line ends at the outline, the jump lines of its two faces
 // that cut it within options.snap_px of each other (near their ends) are
@@ -131,6 +144,8 @@ struct FaceArrangement {
   std::vector<Contested> contested;
   int cells = 0;
   int kept_cells = 0;
+  int covered_pixels = 0;  // the face's pixels in its kept cells
+  int foreign_pixels = 0;  // the other pixels there (others', unlabelled)
   std::vector<CandidateVertex> vertices;
 };
 
@@ -144,16 +159,23 @@ std::vector<PixelBox> FaceBoxes(const ExactStageInput& input);
 // Whether an image point lies inside a face's kept union.
 bool Covers(const std::vector<ImageFace>& components, const Point2& point);
 
+// How a face is arranged beyond its candidate lines. claimed, when given,
+// holds every face's components from a first pass: a kept cell across a
+// roof line that the face on the other side covers beside the line's
+// middle (strict: or near either end) is dropped. boxed: the face's pixel
+// box lines join its candidates.
+struct ArrangeRules {
+  const std::vector<std::vector<ImageFace>>* claimed = nullptr;
+  bool strict = false;
+  bool boxed = false;
+};
+
 // The face's exact Arrangement_2 of its candidate lines, cells kept by the
-// support of the face's pixels ("compare"), their union's loops. claimed,
-// when given, holds every face's components from a first pass: a kept cell
-// across a roof line that the face on the other side covers beside the
-// line's middle (strict: or near either end) is dropped.
-FaceArrangement ArrangeFace(
-    const ExactStageInput& input, int face, const PixelBox& box,
-    const CandidateLines& lines, const ExactStageOptions& options,
-    const std::vector<std::vector<ImageFace>>* claimed = nullptr,
-    bool strict = false);
+// support of the face's pixels ("compare"), their union's loops.
+FaceArrangement ArrangeFace(const ExactStageInput& input, int face,
+                            const PixelBox& box, const CandidateLines& lines,
+                            const ExactStageOptions& options,
+                            const ArrangeRules& rules = {});
 
 // The exact value of x as "p/q" (or "p") in lowest terms, and rounded once
 // to the nearest double.

@@ -123,6 +123,7 @@ void DecideSmallCells(Arrangement* arr) {
 // lies on one side and i on the other (the pixels there say which).
 struct Across {
   int other;
+  int line;               // the roof line's id
   Point2 source, target;  // of the edge
   bool in_extent;
 };
@@ -151,12 +152,26 @@ std::map<Arrangement::Face_handle, std::vector<Across>> CellsAcrossRoofLines(
       const Eigen::Vector2d along = line.extent[1] - line.extent[0];
       const double t = along.dot(mid_uv - line.extent[0]);
       across[far_side->face()].push_back(
-          {line.face_a == face ? line.face_b : line.face_a,
+          {line.face_a == face ? line.face_b : line.face_a, id,
            edge->source()->point(), edge->target()->point(),
            t >= 0 && t <= along.squaredNorm()});
     }
   }
   return across;
+}
+
+// Whether point lies within reach_px of a roof line's supported extent.
+bool NearExtent(const CandidateLine& line, const Point2& point,
+                double reach_px) {
+  const Eigen::Vector2d p(CGAL::to_double(point.x()),
+                          CGAL::to_double(point.y()));
+  const Eigen::Vector2d a = line.extent[0], b = line.extent[1];
+  const Eigen::Vector2d ab = b - a;
+  const double t =
+      ab.squaredNorm() > 0
+          ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
+          : 0.0;
+  return (a + t * ab - p).norm() <= reach_px;
 }
 
 // Whether a point lies strictly inside a simple loop (exact).
@@ -367,8 +382,10 @@ void ClassifyVertices(const ExactStageInput& input, int label,
 // rect that is not the image border (the rectangle was too small).
 bool ArrangeIn(const ExactStageInput& input, int face,
                const CandidateLines& lines, const ExactStageOptions& options,
-               const std::vector<std::vector<ImageFace>>* claimed, bool strict,
-               const Rect& rect, const Rect& image, FaceArrangement* out) {
+               const ArrangeRules& rules, const Rect& rect, const Rect& image,
+               FaceArrangement* out) {
+  const auto* claimed = rules.claimed;
+  const bool strict = rules.strict;
   const int label = input.faces[face].label;
   std::vector<Curve> segments;
   for (int k = 0; k < 4; ++k) {
@@ -388,7 +405,11 @@ bool ArrangeIn(const ExactStageInput& input, int face,
   // the inner edges below.
   const Rect wider(rect.min() - Kernel::Vector_2(2, 2),
                    rect.max() + Kernel::Vector_2(2, 2));
-  const std::vector<int>& face_lines = lines.per_face[face];
+  std::vector<int> face_lines = lines.per_face[face];
+  if (rules.boxed) {
+    face_lines.insert(face_lines.end(), lines.box_per_face[face].begin(),
+                      lines.box_per_face[face].end());
+  }
   for (int id : face_lines) {
     if (lines.lines[id].kind == LineKind::kBorder) continue;
     const auto cut = CGAL::intersection(wider, lines.lines[id].line);
@@ -406,6 +427,7 @@ bool ArrangeIn(const ExactStageInput& input, int face,
   }
   std::vector<int> other_counts(max_label + 1, 0);
   out->cells = 0;
+  std::map<Arrangement::Face_handle, std::pair<int, int>> pixel_counts;
   for (auto cell = arr.faces_begin(); cell != arr.faces_end(); ++cell) {
     if (cell->is_unbounded()) {
       cell->set_data(0);
@@ -413,6 +435,7 @@ bool ArrangeIn(const ExactStageInput& input, int face,
     }
     ++out->cells;
     const CellCount count = CountPixels(input, label, cell, &other_counts);
+    if (count.total > 0) pixel_counts[cell] = {count.own, count.total};
     if (count.total < options.min_cell_pixels) {
       cell->set_data(-1);
     } else {
@@ -428,6 +451,30 @@ bool ArrangeIn(const ExactStageInput& input, int face,
     for (const Across& place : places) {
       if (place.in_extent && cell->data() == -1) cell->set_data(0);
     }
+  }
+  // A cell across two of the face's roof lines where they meet at its
+  // corner, near where both are supported, is the wedge opposite the
+  // face's at a vertex of three faces (fitted planes put the vertex a
+  // little off the pixels' corner, and the face's pixels may reach into
+  // that wedge): the other two faces' ground, never this face's.
+  for (const auto& [cell, places] : across) {
+    if (cell->data() == 0) continue;
+    bool opposite = false;
+    for (size_t i = 0; i < places.size() && !opposite; ++i) {
+      for (size_t j = i + 1; j < places.size() && !opposite; ++j) {
+        const Across& p = places[i];
+        const Across& q = places[j];
+        if (p.line == q.line) continue;
+        for (const Point2& corner : {p.source, p.target}) {
+          if (corner != q.source && corner != q.target) continue;
+          opposite =
+              opposite ||
+              (NearExtent(lines.lines[p.line], corner, options.line_reach_px) &&
+               NearExtent(lines.lines[q.line], corner, options.line_reach_px));
+        }
+      }
+    }
+    if (opposite) cell->set_data(0);
   }
   DecideSmallCells(&arr);
   // A kept cell across a roof line where the face on the other side keeps
@@ -474,6 +521,13 @@ bool ArrangeIn(const ExactStageInput& input, int face,
   }
 
   out->kept_cells = 0;
+  out->covered_pixels = 0;
+  out->foreign_pixels = 0;
+  for (const auto& [cell, count] : pixel_counts) {
+    if (cell->data() != 1) continue;
+    out->covered_pixels += count.first;
+    out->foreign_pixels += count.second - count.first;
+  }
   for (auto cell = arr.faces_begin(); cell != arr.faces_end(); ++cell) {
     out->kept_cells += cell->data() == 1;
   }
@@ -492,6 +546,22 @@ bool ArrangeIn(const ExactStageInput& input, int face,
   for (auto cell = arr.faces_begin(); cell != arr.faces_end(); ++cell) {
     if (cell->data() == 1) ReadComponents(cell, &out->components);
   }
+  // A component smaller than a pixel is a sliver between lines that
+  // nearly coincide (a fitted line beside a roof line, a box side), not
+  // ground the pixels can tell.
+  auto area = [](const ImageLoop& loop) {
+    return CGAL::abs(
+        CGAL::polygon_area_2(loop.points.begin(), loop.points.end(), Kernel()));
+  };
+  std::vector<ImageFace> kept;
+  for (ImageFace& component : out->components) {
+    FT size = area(component.outer);
+    for (const ImageLoop& hole : component.holes) size -= area(hole);
+    if (size >= FT(options.min_component_area_px)) {
+      kept.push_back(std::move(component));
+    }
+  }
+  out->components = std::move(kept);
   return true;
 }
 
@@ -525,8 +595,7 @@ std::vector<PixelBox> FaceBoxes(const ExactStageInput& input) {
 FaceArrangement ArrangeFace(const ExactStageInput& input, int face,
                             const PixelBox& box, const CandidateLines& lines,
                             const ExactStageOptions& options,
-                            const std::vector<std::vector<ImageFace>>* claimed,
-                            bool strict) {
+                            const ArrangeRules& rules) {
   FaceArrangement out;
   if (box.u1 < 0) return out;  // no pixels
   const Rect image(Point2(-0.5, -0.5),
@@ -540,12 +609,11 @@ FaceArrangement ArrangeFace(const ExactStageInput& input, int face,
                            std::max(box.v0 - margin, 0) - 0.5),
                     Point2(std::min(box.u1 + margin, input.width - 1) + 0.5,
                            std::min(box.v1 + margin, input.height - 1) + 0.5));
-    if (ArrangeIn(input, face, lines, options, claimed, strict, near, image,
-                  &out)) {
+    if (ArrangeIn(input, face, lines, options, rules, near, image, &out)) {
       return out;
     }
   }
-  ArrangeIn(input, face, lines, options, claimed, strict, image, image, &out);
+  ArrangeIn(input, face, lines, options, rules, image, image, &out);
   return out;
 }
 
