@@ -78,8 +78,8 @@ int Score(const std::string& prefix, Totals* totals) {
 // next face lies a pixel off their roof line, so the sliver between them
 // goes to the neighbour (the faces must not overlap).
 const std::map<std::string, int> kBundledShortfall = {{"two_on_floor", 1}};
-const std::map<std::string, int> kSharedShortfall = {
-    {"two_on_floor", 1}, {"hull12", 2}};
+const std::map<std::string, int> kSharedShortfall = {{"two_on_floor", 1},
+                                                     {"hull12", 2}};
 
 void ExpectTotals(const Totals& totals, double min_recall) {
   ASSERT_GT(totals.corners, 0);
