@@ -456,7 +456,7 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
       unclosed.push_back(f);
     }
   }
-  AddPixelBoxLines(input, unclosed, options.box_margin_px, &lines);
+  AddPixelBoxLines(input, boxes, unclosed, options.box_margin_px, &lines);
   for (int f : unclosed) {
     ArrangeRules boxed;
     boxed.boxed = true;

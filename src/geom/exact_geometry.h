@@ -103,6 +103,13 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
                                   const ExactCamera& camera,
                                   const ExactStageOptions& options);
 
+// Each face's pixel bounding box (inclusive; u1 < 0 for none), in one pass
+// over the labels.
+struct PixelBox {
+  int u0, v0, u1, v1;
+};
+std::vector<PixelBox> FaceBoxes(const ExactStageInput& input);
+
 // The rectangle along the principal axes of each listed face's pixels,
 // margin_px beyond their outermost centres, as four jump lines of that face
 // (into box_per_face). Its own lines may leave a cell of a thin face open
@@ -110,6 +117,7 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
 // face ends against missing data or behind a nearer face in an edge too
 // short for the Hough transform, nothing else closes it.
 void AddPixelBoxLines(const ExactStageInput& input,
+                      const std::vector<PixelBox>& boxes,
                       const std::vector<int>& faces, double margin_px,
                       CandidateLines* lines);
 
@@ -148,13 +156,6 @@ struct FaceArrangement {
   int foreign_pixels = 0;  // the other pixels there (others', unlabelled)
   std::vector<CandidateVertex> vertices;
 };
-
-// Each face's pixel bounding box (inclusive; u1 < 0 for none), in one pass
-// over the labels.
-struct PixelBox {
-  int u0, v0, u1, v1;
-};
-std::vector<PixelBox> FaceBoxes(const ExactStageInput& input);
 
 // Whether an image point lies inside a face's kept union.
 bool Covers(const std::vector<ImageFace>& components, const Point2& point);

@@ -433,83 +433,59 @@ double RoundToNearest(const FT& x) {
 }
 
 void AddPixelBoxLines(const ExactStageInput& input,
+                      const std::vector<PixelBox>& boxes,
                       const std::vector<int>& faces, double margin_px,
                       CandidateLines* lines) {
-  if (faces.empty()) return;
-  const std::map<int, int> index_of_label = FaceIndexOfLabel(input);
-  // Slot of each listed face's label (-1: not listed).
-  int max_label = 0;
-  for (const auto& [label, f] : index_of_label) {
-    max_label = std::max(max_label, label);
-  }
-  std::vector<int> slot_of_label(max_label + 1, -1);
-  for (size_t k = 0; k < faces.size(); ++k) {
-    slot_of_label[input.faces[faces[k]].label] = static_cast<int>(k);
-  }
-  auto slot_at = [&](int u, int v) {
-    const int l = input.labels[static_cast<size_t>(v) * input.width + u];
-    return l > 0 && l <= max_label ? slot_of_label[l] : -1;
-  };
-  // The principal axes from the second moments about the first pixel
-  // (shifted sums keep the variances accurate)...
-  struct Moments {
+  for (int f : faces) {
+    const int label = input.faces[f].label;
+    const PixelBox& box = boxes[f];
+    // Calls visit(u, v) for each of the face's pixels (within its box).
+    auto for_pixels = [&](auto&& visit) {
+      for (int v = box.v0; v <= box.v1; ++v) {
+        const int* row =
+            input.labels.data() + static_cast<size_t>(v) * input.width;
+        for (int u = box.u0; u <= box.u1; ++u) {
+          if (row[u] == label) visit(Eigen::Vector2d(u, v));
+        }
+      }
+    };
+    // The principal axes from the second moments about the box's corner
+    // (shifted sums keep the variances accurate)...
+    const Eigen::Vector2d origin(box.u0, box.v0);
     int n = 0;
-    Eigen::Vector2d origin, sum = Eigen::Vector2d::Zero();
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     Eigen::Matrix2d square = Eigen::Matrix2d::Zero();
-  };
-  std::vector<Moments> moments(faces.size());
-  for (int v = 0; v < input.height; ++v) {
-    for (int u = 0; u < input.width; ++u) {
-      const int k = slot_at(u, v);
-      if (k < 0) continue;
-      Moments& m = moments[k];
-      if (m.n++ == 0) m.origin = Eigen::Vector2d(u, v);
-      const Eigen::Vector2d d = Eigen::Vector2d(u, v) - m.origin;
-      m.sum += d;
-      m.square += d * d.transpose();
-    }
-  }
-  std::vector<Eigen::Vector2d> axis(faces.size(), Eigen::Vector2d::UnitX());
-  for (size_t k = 0; k < faces.size(); ++k) {
-    const Moments& m = moments[k];
-    if (m.n == 0) continue;
-    const Eigen::Vector2d mean = m.sum / m.n;
-    const Eigen::Matrix2d scatter = m.square / m.n - mean * mean.transpose();
+    for_pixels([&](const Eigen::Vector2d& uv) {
+      const Eigen::Vector2d d = uv - origin;
+      ++n;
+      sum += d;
+      square += d * d.transpose();
+    });
+    if (n == 0) continue;
+    const Eigen::Vector2d mean = sum / n;
+    const Eigen::Matrix2d scatter = square / n - mean * mean.transpose();
     const double angle =
         0.5 * std::atan2(2 * scatter(0, 1), scatter(0, 0) - scatter(1, 1));
-    axis[k] = Eigen::Vector2d(std::cos(angle), std::sin(angle));
-  }
-  // ...then the pixels' extent along each.
-  std::vector<Eigen::Vector4d> extent(
-      faces.size(), Eigen::Vector4d(HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL));
-  for (int v = 0; v < input.height; ++v) {
-    for (int u = 0; u < input.width; ++u) {
-      const int k = slot_at(u, v);
-      if (k < 0) continue;
-      const double along = axis[k].x() * u + axis[k].y() * v;
-      const double across = -axis[k].y() * u + axis[k].x() * v;
-      Eigen::Vector4d& e = extent[k];
-      e[0] = std::min(e[0], along);
-      e[1] = std::max(e[1], along);
-      e[2] = std::min(e[2], across);
-      e[3] = std::max(e[3], across);
-    }
-  }
-  for (size_t k = 0; k < faces.size(); ++k) {
-    if (moments[k].n == 0) continue;
-    const Eigen::Vector2d d = axis[k], n(-d.y(), d.x());
-    const Eigen::Vector4d& e = extent[k];
-    // d . uv = e[0] - margin etc., as a u + b v + c = 0.
+    const Eigen::Vector2d d(std::cos(angle), std::sin(angle)), e(-d.y(), d.x());
+    // ...then the pixels' extent along each.
+    Eigen::Vector4d extent(HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL);
+    for_pixels([&](const Eigen::Vector2d& uv) {
+      extent[0] = std::min(extent[0], d.dot(uv));
+      extent[1] = std::max(extent[1], d.dot(uv));
+      extent[2] = std::min(extent[2], e.dot(uv));
+      extent[3] = std::max(extent[3], e.dot(uv));
+    });
+    // d . uv = extent[0] - margin etc., as a u + b v + c = 0.
     const std::array<Eigen::Vector3d, 4> sides = {
-        Eigen::Vector3d(d.x(), d.y(), margin_px - e[0]),
-        Eigen::Vector3d(d.x(), d.y(), -e[1] - margin_px),
-        Eigen::Vector3d(n.x(), n.y(), margin_px - e[2]),
-        Eigen::Vector3d(n.x(), n.y(), -e[3] - margin_px)};
+        Eigen::Vector3d(d.x(), d.y(), margin_px - extent[0]),
+        Eigen::Vector3d(d.x(), d.y(), -extent[1] - margin_px),
+        Eigen::Vector3d(e.x(), e.y(), margin_px - extent[2]),
+        Eigen::Vector3d(e.x(), e.y(), -extent[3] - margin_px)};
     for (const Eigen::Vector3d& side : sides) {
       const int id = static_cast<int>(lines->lines.size());
       lines->lines.push_back(
           {Line2(FT(side.x()), FT(side.y()), FT(side.z())), LineKind::kJump});
-      AddUnique(lines->lines, id, &lines->box_per_face[faces[k]]);
+      AddUnique(lines->lines, id, &lines->box_per_face[f]);
     }
   }
 }

@@ -72,14 +72,19 @@ CellCount CountPixels(const ExactStageInput& input, int label,
     const int u_begin = std::max(0, static_cast<int>(std::ceil(lo)));
     const int u_end =
         std::min(input.width - 1, static_cast<int>(std::floor(hi)));
+    if (u_end < u_begin) continue;
     const int* row = input.labels.data() + static_cast<size_t>(v) * input.width;
+    // The face's own first, in a loop that vectorises; the others only
+    // where the row has some (most rows of most cells have none).
+    int own = 0;
+    for (int u = u_begin; u <= u_end; ++u) own += row[u] == label;
+    count.total += u_end - u_begin + 1;
+    count.own += own;
+    if (own == u_end - u_begin + 1) continue;
     for (int u = u_begin; u <= u_end; ++u) {
-      ++count.total;
       const int l = row[u];
-      if (l == label) {
-        ++count.own;
-      } else if (l > 0) {
-        if ((*other_counts)[l]++ == 0) touched.push_back(l);
+      if (l != label && l > 0 && (*other_counts)[l]++ == 0) {
+        touched.push_back(l);
       }
     }
   }
