@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <random>
 #include <set>
 
 #include "grid_fixture.h"
@@ -239,6 +240,75 @@ TEST(RefitRegionPlanes, FitsTheWholeRegionAndLeavesOutFarPoints) {
   EXPECT_LT(std::abs(refit.plane.SignedDistance(g.point_cam[g.Index(3, 3)])),
             1e-9);
   EXPECT_THROW(RefitRegionPlanes(g, 0.0, 0.01, &seg), std::invalid_argument);
+}
+
+// A region over two faces 6 degrees apart (a crease no roof edge finds
+// under noise): split in two along the crease, each part with its face's
+// plane. One noisy plane alone stays whole.
+TEST(SplitCreasedRegions, SplitsAShallowCreaseAndNotNoise) {
+  const double slope_a = 0.2;
+  const double slope_b = std::tan(std::atan(slope_a) + 6.0 * M_PI / 180.0);
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0.0, 0.15);
+  auto make = [&](bool creased) {
+    return Grid(Ortho(80, 60), [&](int u, int) {
+      const double z = creased && u >= 50
+                           ? 100.0 + 50 * slope_a + (u - 50) * slope_b
+                           : 100.0 + u * slope_a;
+      return z + noise(random);
+    });
+  };
+  auto one_region = [](const PointGrid& g) {
+    Segmentation seg;
+    seg.width = g.width;
+    seg.height = g.height;
+    seg.labels.assign(g.width * g.height, 1);
+    Region region;
+    region.label = 1;
+    region.pixel_count = g.width * g.height;
+    region.centroid_cam = g.point_cam[g.Index(40, 30)];
+    region.plane.normal_cam = Eigen::Vector3d(-0.2, 0, 1).normalized();
+    region.plane.d = -region.plane.normal_cam.dot(region.centroid_cam);
+    seg.regions = {region};
+    return seg;
+  };
+  NormalOptions normal_options;
+  normal_options.window = 7;
+  for (bool creased : {true, false}) {
+    const PointGrid g = make(creased);
+    const NormalMap normals =
+        EstimateNormals(g, DetectJumpEdges(g), normal_options);
+    Segmentation seg = one_region(g);
+    const int splits =
+        SplitCreasedRegions(g, normals, 0.15, CreaseSplitOptions(), &seg);
+    if (!creased) {
+      EXPECT_EQ(splits, 0);
+      EXPECT_EQ(seg.regions.size(), 1u);
+      continue;
+    }
+    ASSERT_EQ(splits, 1);
+    ASSERT_EQ(seg.regions.size(), 2u);
+    // Numbered in scan order: the left face first; nearly every pixel on
+    // its own face's side of the crease.
+    int wrong = 0;
+    for (int v = 0; v < g.height; ++v) {
+      for (int u = 0; u < g.width; ++u) {
+        wrong += seg.labels[g.Index(u, v)] != (u < 50 ? 1 : 2);
+      }
+    }
+    EXPECT_LT(wrong, g.height * 3) << wrong;
+    EXPECT_EQ(seg.regions[0].pixel_count + seg.regions[1].pixel_count,
+              g.width * g.height);
+    EXPECT_LT(AngleDeg(seg.regions[0].plane.normal_cam,
+                       Eigen::Vector3d(slope_a, 0, -1).normalized()),
+              0.5);
+    EXPECT_LT(AngleDeg(seg.regions[1].plane.normal_cam,
+                       Eigen::Vector3d(slope_b, 0, -1).normalized()),
+              0.5);
+  }
+  CreaseSplitOptions bad;
+  bad.min_rss_drop = 2;
+  EXPECT_THROW(bad.Check(), std::invalid_argument);
 }
 
 TEST(RegionOptions, CheckRefusesNonsense) {

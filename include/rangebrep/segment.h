@@ -119,6 +119,29 @@ void FillSpeckle(const std::vector<uint8_t>& speckle, int passes,
 void RefitRegionPlanes(const PointGrid& grid, double sigmas, double noise_sigma,
                        Segmentation* segmentation);
 
+// Regions split along a crease too shallow for the roof edges (a few
+// degrees under noise). Tried where one plane's rms over the region exceeds
+// min_excess times the noise along its normal: the region's fine-scale
+// normals split in two means, then its pixels by distance to the two parts'
+// planes; the split stands when both parts are single 4-connected pieces of at
+// least min_part_pixels, their planes meet at min_angle_deg or more, and their
+// summed squared residuals are at most 1 - min_rss_drop of one plane's.
+struct CreaseSplitOptions {
+  bool enabled = true;
+  int min_part_pixels = 100;
+  double min_excess = 1.1;
+  double min_angle_deg = 2.0;
+  double min_rss_drop = 0.18;
+  void Check() const;  // throws std::invalid_argument
+};
+
+// Splits the regions of segmentation that have such a crease (normals: a
+// fine scale's; noise_sigma: the depth noise along the ray); regions are
+// numbered in scan order again. Returns how many regions were split.
+int SplitCreasedRegions(const PointGrid& grid, const NormalMap& normals,
+                        double noise_sigma, const CreaseSplitOptions& options,
+                        Segmentation* segmentation);
+
 enum class BorderKind { kRoof, kJump, kBoth };
 
 struct RegionAdjacency {

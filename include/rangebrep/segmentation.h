@@ -21,6 +21,9 @@ struct SegmentationOptions {
   // RefitRegionPlanes on the final regions: points within this many rms of
   // a region's plane (0: the planes of the shrunk cores stay).
   double final_refit_sigmas = 2.0;
+  // Then regions with a shallow crease split (on the finest scale's
+  // normals).
+  CreaseSplitOptions crease_split;
   JumpEdgeOptions jumps;
   // Normals and roof edges at each of these windows, coarse to fine
   // (normals.window is replaced by each in turn).

@@ -33,6 +33,7 @@ void SegmentationOptions::Check() const {
         "segmentation: speckle_fill_passes must be 0 to 100");
   }
   jumps.Check();
+  crease_split.Check();
   if (!(final_refit_sigmas >= 0.0)) {
     throw std::invalid_argument("segmentation: final_refit_sigmas < 0");
   }
@@ -94,6 +95,8 @@ SegmentationResult SegmentPointGrid(const PointGrid& input_grid,
     RefitRegionPlanes(grid, options.final_refit_sigmas, r.jumps.noise_sigma,
                       &r.segmentation);
   }
+  SplitCreasedRegions(grid, r.scales.back().normals, r.jumps.noise_sigma,
+                      options.crease_split, &r.segmentation);
   r.timings.roofs_ms = roofs_ms;
   r.timings.regions_ms = clock.LapMs() - roofs_ms;
   r.adjacency = FindAdjacency(grid, r.jumps, r.segmentation, options.adjacency);
