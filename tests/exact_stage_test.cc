@@ -366,70 +366,11 @@ TEST(ExactStage, OccludedFacesEndAtTheOccludersOutline) {
   }
 }
 
-// A strip three pixels wide behind a nearer face, as a stair's tread is
-// behind the step before it: the Hough line of the nearer face's outline
-// can cross the band of close parallel edges at a slightly wrong angle,
-// within a few pixels of much of the border. The line fitted to the
-// border still bounds both faces, so the strip keeps its whole length.
-TEST(ExactStage, StripBesideAJumpLineThatCrossesItKeepsItsLength) {
-  const int w = 120, h = 60;
-  ExactStageInput in;
-  in.camera = OrthoCamera(w, h);
-  in.width = w;
-  in.height = h;
-  in.labels.assign(w * h, 0);
-  // The border of near face 1 and far face 2: v = 20.5 + 0.2 u - 0.5.
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const double border = 20.0 + 0.2 * u;
-      in.labels[v * w + u] = v >= border ? 1 : v >= border - 3.0 ? 2 : 0;
-    }
-  }
-  ExactStageInput::Face near_face, far_face;
-  near_face.label = 1;
-  near_face.d = -100.0;  // z = 100
-  far_face.label = 2;
-  far_face.d = -200.0;  // z = 200
-  for (int l : in.labels) {
-    near_face.pixel_count += l == 1;
-    far_face.pixel_count += l == 2;
-  }
-  in.faces = {near_face, far_face};
-  RegionAdjacency adjacency;
-  adjacency.label_a = 1;
-  adjacency.label_b = 2;
-  adjacency.kind = BorderKind::kJump;
-  adjacency.border_pixels = w;
-  in.adjacency = {adjacency};
-  // The strip's far edge, against no data, half a pixel beyond its pixels;
-  // the near face's outline at 1/30 too shallow a slope, crossing the strip
-  // (within 3 pixels of the border for three quarters of it).
-  ExactStageInput::Line far_edge, crossing;
-  far_edge.line_uv = {0.2, -1.0, 16.5};
-  far_edge.face_label = 2;
-  crossing.line_uv = {0.2 - 1.0 / 30.0, -1.0, 19.5};
-  crossing.face_label = 1;
-  in.jump_lines = {far_edge, crossing};
-
-  const ExactStageResult result = BuildBRep(in);
-  std::vector<int> face_of_polygon;
-  const PolygonMesh mesh = BRepToMesh(result.brep, &face_of_polygon);
-  EXPECT_EQ(CheckBRepMesh(result.brep, mesh, face_of_polygon), "");
-  const std::vector<int> back = RenderBRepLabels(result.brep, in.camera);
-  int strip = 0, strip_seen = 0;
-  for (size_t i = 0; i < in.labels.size(); ++i) {
-    if (in.labels[i] != 2) continue;
-    ++strip;
-    strip_seen +=
-        back[i] > 0 && result.brep.faces[back[i] - 1].region_label == 2;
-  }
-  EXPECT_GE(strip_seen, strip * 95 / 100) << strip_seen << " of " << strip;
-}
-
-// The same strip beginning halfway along, against missing data, in an edge
-// too short for any line: its cell runs on along its lines to the image
-// border. Arranged again with its pixel box, it ends where its pixels do.
-TEST(ExactStage, StripEndingWithNoLineOfItsOwnEndsAtItsPixels) {
+// A strip three pixels wide (face 2, z = 200) from column first_u on,
+// behind a nearer face 1 (z = 100) below it; their border is v = 20 + 0.2 u
+// (pixel centres on it are face 1's). The strip's far edge, against no
+// data, is a jump line half a pixel beyond its pixels.
+ExactStageInput StripBehindANearerFace(int first_u) {
   const int w = 120, h = 60;
   ExactStageInput in;
   in.camera = OrthoCamera(w, h);
@@ -439,9 +380,9 @@ TEST(ExactStage, StripEndingWithNoLineOfItsOwnEndsAtItsPixels) {
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const double border = 20.0 + 0.2 * u;
-      in.labels[v * w + u] = v >= border                    ? 1
-                             : v >= border - 3.0 && u >= 40 ? 2
-                                                            : 0;
+      in.labels[v * w + u] = v >= border                         ? 1
+                             : v >= border - 3.0 && u >= first_u ? 2
+                                                                 : 0;
     }
   }
   ExactStageInput::Face near_face, far_face;
@@ -458,38 +399,65 @@ TEST(ExactStage, StripEndingWithNoLineOfItsOwnEndsAtItsPixels) {
   adjacency.label_a = 1;
   adjacency.label_b = 2;
   adjacency.kind = BorderKind::kJump;
-  adjacency.border_pixels = w - 40;
+  adjacency.border_pixels = w - first_u;
   in.adjacency = {adjacency};
   ExactStageInput::Line far_edge;
   far_edge.line_uv = {0.2, -1.0, 16.5};
   far_edge.face_label = 2;
   in.jump_lines = {far_edge};
+  return in;
+}
 
-  // The strip's pixels it covers, and the pixels it covers left of them.
-  auto strip_seen = [&](const ExactStageOptions& options) {
-    const ExactStageResult result = BuildBRep(in, options);
-    std::vector<int> face_of_polygon;
-    const PolygonMesh mesh = BRepToMesh(result.brep, &face_of_polygon);
-    EXPECT_EQ(CheckBRepMesh(result.brep, mesh, face_of_polygon), "");
-    const std::vector<int> back = RenderBRepLabels(result.brep, in.camera);
-    std::pair<int, int> seen(0, 0);
-    for (size_t i = 0; i < in.labels.size(); ++i) {
-      if (back[i] == 0 || result.brep.faces[back[i] - 1].region_label != 2) {
-        continue;
-      }
-      if (in.labels[i] == 2) ++seen.first;
-      if (static_cast<int>(i) % w < 39) ++seen.second;
+// The strip's pixels its B-rep face covers when rendered back, and the
+// pixels left of column 39 it covers; the mesh must be valid.
+std::pair<int, int> StripSeen(const ExactStageInput& in,
+                              const ExactStageOptions& options = {}) {
+  const ExactStageResult result = BuildBRep(in, options);
+  std::vector<int> face_of_polygon;
+  const PolygonMesh mesh = BRepToMesh(result.brep, &face_of_polygon);
+  EXPECT_EQ(CheckBRepMesh(result.brep, mesh, face_of_polygon), "");
+  const std::vector<int> back = RenderBRepLabels(result.brep, in.camera);
+  std::pair<int, int> seen(0, 0);
+  for (size_t i = 0; i < in.labels.size(); ++i) {
+    if (back[i] == 0 || result.brep.faces[back[i] - 1].region_label != 2) {
+      continue;
     }
-    return seen;
-  };
-  const auto [own, beyond] = strip_seen(ExactStageOptions());
-  EXPECT_GE(own, far_face.pixel_count * 95 / 100);
+    if (in.labels[i] == 2) ++seen.first;
+    if (static_cast<int>(i) % in.width < 39) ++seen.second;
+  }
+  return seen;
+}
+
+// As a stair's tread behind the step before it: the Hough line of the
+// nearer face's outline can cross the band of close parallel edges at a
+// slightly wrong angle, within a few pixels of much of the border. The
+// line fitted to the border still bounds both faces, so the strip keeps
+// its whole length.
+TEST(ExactStage, StripBesideAJumpLineThatCrossesItKeepsItsLength) {
+  ExactStageInput in = StripBehindANearerFace(0);
+  // The near face's outline at 1/30 too shallow a slope, crossing the strip
+  // (within 3 pixels of the border for three quarters of it).
+  ExactStageInput::Line crossing;
+  crossing.line_uv = {0.2 - 1.0 / 30.0, -1.0, 19.5};
+  crossing.face_label = 1;
+  in.jump_lines.push_back(crossing);
+  EXPECT_GE(StripSeen(in).first, in.faces[1].pixel_count * 95 / 100);
+}
+
+// The strip beginning a third of the way along, against missing data, in
+// an edge too short for any line: its cell runs on along its lines to the
+// image border. Arranged again with its pixel box, it ends where its pixels
+// do.
+TEST(ExactStage, StripEndingWithNoLineOfItsOwnEndsAtItsPixels) {
+  const ExactStageInput in = StripBehindANearerFace(40);
+  const auto [own, beyond] = StripSeen(in);
+  EXPECT_GE(own, in.faces[1].pixel_count * 95 / 100);
   EXPECT_EQ(beyond, 0);
   // Without the box the strip reaches over the missing data to the border.
   ExactStageOptions no_box;
   no_box.box_below_coverage = 0.0;
   no_box.box_above_foreign = 1e9;
-  EXPECT_GE(strip_seen(no_box).second, 60);
+  EXPECT_GE(StripSeen(in, no_box).second, 60);
 }
 
 }  // namespace
