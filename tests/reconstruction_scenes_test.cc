@@ -144,11 +144,11 @@ TEST(ReconstructionScenes, SharedScenes) {
 // (tests/scenes/): a face seen edge-on whose loops crossed once rounded (a
 // crash in the mesh writer), and faces that overlapped beside a roof line
 // (an invalid mesh), a loop touching itself where it goes straight on (a
-// vertex twice in one polygon); and, once faces could be arranged again
-// with their pixel box, a face's tip past a three-face vertex in the wedge
-// of the other two, a sliver between a box side and nearly the same line,
-// and a small face running along a neighbour's edge the same way. Each
-// must now give a valid mesh.
+// vertex twice in one polygon); a face's tip past a three-face vertex in
+// the wedge of the other two, and a small face running along a
+// neighbour's edge the same way (both invalid meshes); and a sliver
+// between a box side and nearly the same line, which an earlier form of
+// the pixel box made. Each must now give a valid mesh.
 TEST(ReconstructionScenes, HardScenesGiveValidMeshes) {
   TempDir dir;
   const std::string scenes =

@@ -98,9 +98,6 @@ struct ExactStageOptions {
   double box_above_foreign = 0.1;
   double box_margin_px = 0.5;
   double box_min_gain = 0.01;
-  // Components of a face's union smaller than this (square pixels) are
-  // slivers between nearly coincident lines, and left out.
-  double min_component_area_px = 1.0;
   void Check() const;  // throws std::invalid_argument naming the field
 };
 

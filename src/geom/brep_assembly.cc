@@ -106,10 +106,6 @@ void ExactStageOptions::Check() const {
   if (!(box_margin_px >= 0 && box_margin_px <= 100)) {
     throw std::invalid_argument("exact stage: box_margin_px not in [0, 100]");
   }
-  if (!(min_component_area_px >= 0 && min_component_area_px <= 1e6)) {
-    throw std::invalid_argument(
-        "exact stage: min_component_area_px not in [0, 1e6]");
-  }
 }
 
 namespace geom {

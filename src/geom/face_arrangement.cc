@@ -551,22 +551,6 @@ bool ArrangeIn(const ExactStageInput& input, int face,
   for (auto cell = arr.faces_begin(); cell != arr.faces_end(); ++cell) {
     if (cell->data() == 1) ReadComponents(cell, &out->components);
   }
-  // A component smaller than a pixel is a sliver between lines that
-  // nearly coincide (a fitted line beside a roof line, a box side), not
-  // ground the pixels can tell.
-  auto area = [](const ImageLoop& loop) {
-    return CGAL::abs(
-        CGAL::polygon_area_2(loop.points.begin(), loop.points.end(), Kernel()));
-  };
-  std::vector<ImageFace> kept;
-  for (ImageFace& component : out->components) {
-    FT size = area(component.outer);
-    for (const ImageLoop& hole : component.holes) size -= area(hole);
-    if (size >= FT(options.min_component_area_px)) {
-      kept.push_back(std::move(component));
-    }
-  }
-  out->components = std::move(kept);
   return true;
 }
 
