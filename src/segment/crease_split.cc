@@ -162,6 +162,10 @@ bool SplitListed(const PointGrid& grid, const NormalMap& normals,
   return fits[0].ok && fits[1].ok;
 }
 
+// The first look at a region takes every kStride-th pixel of every
+// kStride-th row.
+constexpr int kStride = 2;
+
 // Whether (and how) a region's pixels split: in_part 0 or 1 per pixel.
 // First on every other pixel of every other row (a quarter of the work;
 // most regions stop there), then on all of them.
@@ -172,21 +176,21 @@ bool FindSplit(const PointGrid& grid, const NormalMap& normals,
   if (static_cast<int>(pixels.size()) < 2 * options.min_part_pixels) {
     return false;
   }
-  std::vector<int> lattice, everyone(pixels.size());
+  std::vector<int> lattice;
+  lattice.reserve(pixels.size() / (kStride * kStride) + 16);
   for (size_t k = 0; k < pixels.size(); ++k) {
-    everyone[k] = static_cast<int>(k);
     const int p = pixels[k];
-    if ((p % grid.width) % 2 == 0 && (p / grid.width) % 2 == 0) {
+    if ((p % grid.width) % kStride == 0 && (p / grid.width) % kStride == 0) {
       lattice.push_back(static_cast<int>(k));
     }
   }
   // One plane's residual, against the noise along its normal (a range
   // sensor's errors lie along the ray): a region that one plane fits to
-  // the noise has no crease to find.
+  // the noise has no crease to find. (Starts in_part afresh, all 0.)
   auto one_plane = [&](const std::vector<int>& listed, Plane* plane,
                        double* rss) {
-    std::vector<uint8_t> all(pixels.size(), 0);
-    const PartFit fit = FitPart(grid, pixels, listed, all, 0);
+    in_part->assign(pixels.size(), 0);
+    const PartFit fit = FitPart(grid, pixels, listed, *in_part, 0);
     *plane = fit.plane;
     *rss = fit.rss;
     if (!fit.ok) return false;
@@ -208,14 +212,16 @@ bool FindSplit(const PointGrid& grid, const NormalMap& normals,
   };
   Plane plane;
   double rss_one = 0.0;
-  in_part->assign(pixels.size(), 0);
   if (!one_plane(lattice, &plane, &rss_one) ||
-      !SplitListed(grid, normals, pixels, lattice, 2, plane, scratch, in_part,
-                   fits) ||
-      4 * std::min(fits[0].count, fits[1].count) < options.min_part_pixels ||
+      !SplitListed(grid, normals, pixels, lattice, kStride, plane, scratch,
+                   in_part, fits) ||
+      kStride * kStride * std::min(fits[0].count, fits[1].count) <
+          options.min_part_pixels ||
       !passes(rss_one)) {
     return false;
   }
+  std::vector<int> everyone(pixels.size());
+  for (size_t k = 0; k < pixels.size(); ++k) everyone[k] = static_cast<int>(k);
   if (!one_plane(everyone, &plane, &rss_one) ||
       !SplitListed(grid, normals, pixels, everyone, 1, plane, scratch, in_part,
                    fits) ||
@@ -256,9 +262,18 @@ int SplitCreasedRegions(const PointGrid& grid, const NormalMap& normals,
   if (!options.enabled) return 0;
   std::vector<Region>& regions = segmentation->regions;
   std::vector<int>& labels = segmentation->labels;
+  // The pixels of the regions large enough to split.
   std::vector<std::vector<int>> pixels(regions.size());
+  std::vector<uint8_t> large(regions.size() + 1, 0);
+  for (size_t r = 0; r < regions.size(); ++r) {
+    if (regions[r].pixel_count >= 2 * options.min_part_pixels) {
+      large[r + 1] = 1;
+      pixels[r].reserve(regions[r].pixel_count);
+    }
+  }
   for (size_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] > 0 && grid.valid[i]) pixels[labels[i] - 1].push_back(i);
+    const int l = labels[i];
+    if (l > 0 && large[l] && grid.valid[i]) pixels[l - 1].push_back(i);
   }
   std::vector<int> scratch(labels.size(), -1);
   std::vector<uint8_t> in_part;
