@@ -73,13 +73,12 @@ int Score(const std::string& prefix, Totals* totals) {
 
 // Scenes where a large face is not found yet, and how many: held there, so
 // a change can only make them better. two_on_floor: the slab's side face
-// (1.8 pixels wide) is not segmented; hull12: a face the
-// segmentation merges with its neighbour, and a strip whose border with the
-// next face lies a pixel off their roof line, so the sliver between them
-// goes to the neighbour (the faces must not overlap).
+// (1.8 pixels wide) is not segmented; hull12: a face 5.5 degrees from its
+// neighbour, which the crease split finds only part of, and whose roof
+// line with it (two planes nearly parallel) does not follow their border.
 const std::map<std::string, int> kBundledShortfall = {{"two_on_floor", 1}};
 const std::map<std::string, int> kSharedShortfall = {{"two_on_floor", 1},
-                                                     {"hull12", 2}};
+                                                     {"hull12", 1}};
 
 void ExpectTotals(const Totals& totals, double min_recall) {
   ASSERT_GT(totals.corners, 0);
