@@ -32,11 +32,14 @@ using Rect = Kernel::Iso_rectangle_2;
 struct CellCount {
   int own = 0;
   int total = 0;
-  int most_other = 0;  // the largest count of any other label
+  // The largest count of any other label; counted only where the face's
+  // own reach min_share of the total (elsewhere the cell is not the face's
+  // whatever it is, and this is 0).
+  int most_other = 0;
 };
 
 CellCount CountPixels(const ExactStageInput& input, int label,
-                      Arrangement::Face_const_handle cell,
+                      Arrangement::Face_const_handle cell, double min_share,
                       std::vector<int>* other_counts) {
   std::vector<double> xs, ys;
   auto edge = cell->outer_ccb();
@@ -48,7 +51,12 @@ CellCount CountPixels(const ExactStageInput& input, int label,
   const double y_min = *std::min_element(ys.begin(), ys.end());
   const double y_max = *std::max_element(ys.begin(), ys.end());
   CellCount count;
-  std::vector<int> touched;
+  // The rows' intervals with pixels of other labels, for most_other.
+  struct Run {
+    const int* first;
+    const int* last;
+  };
+  std::vector<Run> mixed;
   const int v_begin = std::max(0, static_cast<int>(std::ceil(y_min)));
   const int v_end =
       std::min(input.height - 1, static_cast<int>(std::floor(y_max)));
@@ -74,15 +82,21 @@ CellCount CountPixels(const ExactStageInput& input, int label,
         std::min(input.width - 1, static_cast<int>(std::floor(hi)));
     if (u_end < u_begin) continue;
     const int* row = input.labels.data() + static_cast<size_t>(v) * input.width;
-    // The face's own first, in a loop that vectorises; the others only
-    // where the row has some (most rows of most cells have none).
+    // The face's own, in a loop that vectorises.
     int own = 0;
     for (int u = u_begin; u <= u_end; ++u) own += row[u] == label;
     count.total += u_end - u_begin + 1;
     count.own += own;
-    if (own == u_end - u_begin + 1) continue;
-    for (int u = u_begin; u <= u_end; ++u) {
-      const int l = row[u];
+    if (own < u_end - u_begin + 1)
+      mixed.push_back({row + u_begin, row + u_end});
+  }
+  if (!(count.own >= min_share * count.total) || count.own == count.total) {
+    return count;
+  }
+  std::vector<int> touched;
+  for (const Run& run : mixed) {
+    for (const int* p = run.first; p <= run.last; ++p) {
+      const int l = *p;
       if (l != label && l > 0 && (*other_counts)[l]++ == 0) {
         touched.push_back(l);
       }
@@ -439,7 +453,8 @@ bool ArrangeIn(const ExactStageInput& input, int face,
       continue;
     }
     ++out->cells;
-    const CellCount count = CountPixels(input, label, cell, &other_counts);
+    const CellCount count =
+        CountPixels(input, label, cell, options.min_cell_share, &other_counts);
     if (count.total > 0) pixel_counts[cell] = {count.own, count.total};
     if (count.total < options.min_cell_pixels) {
       cell->set_data(-1);
