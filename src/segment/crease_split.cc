@@ -292,7 +292,6 @@ int SplitCreasedRegions(const PointGrid& grid, const NormalMap& normals,
       region.plane = fits[p].plane;
       region.rms_residual = std::sqrt(fits[p].rss / fits[p].count);
       region.fit_count = fits[p].count;
-      region.pixel_count = fits[p].count;
       region.centroid_cam = fits[p].centroid;
     }
     for (size_t k = 0; k < pixels[r].size(); ++k) {
@@ -314,6 +313,8 @@ int SplitCreasedRegions(const PointGrid& grid, const NormalMap& normals,
     }
     l = renumber[l];
   }
+  // Pixel counts from the labels (invalid pixels the region held stay with
+  // its first part).
   for (Region& region : ordered) region.pixel_count = 0;
   for (int l : labels) {
     if (l > 0) ++ordered[l - 1].pixel_count;
