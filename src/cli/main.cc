@@ -6,20 +6,51 @@
 #include "cli/commands.h"
 #include "rangebrep/errors.h"
 
-#if defined(__linux__)
-#include <malloc.h>  // mallopt (glibc)
+#if defined(__GLIBC__)
+#include <malloc.h>    // mallopt
+#include <sys/mman.h>  // madvise
+#include <unistd.h>    // sbrk
+
+#include <cstdint>
+#include <cstdlib>
 #endif
 
-int main(int argc, char** argv) {
-  // Keep freed image-sized buffers in the heap instead of handing them back
-  // to the kernel: every stage returns fresh maps of a few MB, and with
-  // glibc's defaults each is mmap'd and unmapped per call, so every image
-  // paid ~1,700 page faults (two thirds of the normals' time). The library
-  // API returns results by value, so reuse has to happen in the allocator.
+namespace {
+
+// Keep freed image-sized buffers in the heap instead of handing them back
+// to the kernel: every stage returns fresh maps of a few MB, and with
+// glibc's defaults each is mmap'd and unmapped per call, so every image
+// paid ~1,700 page faults (two thirds of the normals' time). The library
+// API returns results by value, so reuse has to happen in the allocator.
+// And a first touch still faults a page at a time: on a virtual machine
+// that is ~10 us per 4 kB, over half of a 512x512 image's segmentation
+// (100 ms against 37 ms on the ABW images). So the heap is reserved in
+// one stretch (address space only) and that stretch asked for transparent
+// huge pages, one fault per 2 MB (as glibc.malloc.hugetlb=1 would do).
+void TuneAllocator() {
 #if defined(__GLIBC__)
+  constexpr size_t kHeapStretch = size_t{256} << 20;
+  constexpr uintptr_t kHugePage = uintptr_t{2} << 20;
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, static_cast<int>(kHeapStretch));
+  // More than the heap has yet: it grows, by the stretch.
+  void* first = std::malloc(kHugePage);
+  const uintptr_t begin =
+      (reinterpret_cast<uintptr_t>(first) + kHugePage - 1) & ~(kHugePage - 1);
+  const uintptr_t end = reinterpret_cast<uintptr_t>(sbrk(0));
+  // Only advice: where the kernel has no huge pages it does nothing.
+  if (first != nullptr && end > begin) {
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  }
+  std::free(first);
 #endif
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  TuneAllocator();
   CLI::App app{
       "rangebrep: exact boundary representations of polyhedral objects from "
       "range images"};
