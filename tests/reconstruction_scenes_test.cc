@@ -147,7 +147,8 @@ TEST(ReconstructionScenes, SharedScenes) {
 // the wedge of the other two, and a small face running along a
 // neighbour's edge the same way (both invalid meshes); and a sliver
 // between a box side and nearly the same line, which an earlier form of
-// the pixel box made. Each must now give a valid mesh.
+// the pixel box made; a sliver triangle inside the closed fan of three
+// faces at a vertex (an invalid mesh). Each must now give a valid mesh.
 TEST(ReconstructionScenes, HardScenesGiveValidMeshes) {
   TempDir dir;
   const std::string scenes =
@@ -168,7 +169,7 @@ TEST(ReconstructionScenes, HardScenesGiveValidMeshes) {
         << name;
     ++count;
   });
-  EXPECT_EQ(count, 10);
+  EXPECT_EQ(count, 11);
 }
 
 // The B-rep's faces rendered back into the ten ABW images of ../shared,

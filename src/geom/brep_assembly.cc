@@ -332,66 +332,142 @@ class Assembler {
   std::vector<IdFace> faces_;
 };
 
-// An edge two faces' loops run along in the same direction: they overlap
-// on its left.
-struct OneWayEdge {
-  int first_label, second_label;
-  Eigen::Vector2d from_uv, to_uv;
+// Where two faces overlap in the assembled B-rep: a point just inside the
+// face labelled extra_label that one of other_labels covers too.
+struct Overlap {
+  int extra_label;
+  std::vector<int> other_labels;
+  Eigen::Vector2d beside_uv;
 };
 
-std::vector<OneWayEdge> EdgesRunOneWay(const BRep& brep) {
-  std::map<std::pair<int, int>, int> face_of_edge;
-  std::vector<OneWayEdge> out;
+// Every loop of the B-rep's faces, with its face's region label.
+template <typename Visit>
+void ForEachLoop(const BRep& brep, Visit&& visit) {
   for (const BRepFace& face : brep.faces) {
-    std::vector<const BRepLoop*> loops = {&face.outer};
-    for (const BRepLoop& hole : face.holes) loops.push_back(&hole);
-    for (const BRepLoop* loop : loops) {
-      const size_t n = loop->vertices.size();
-      for (size_t k = 0; k < n; ++k) {
-        const std::pair<int, int> edge(loop->vertices[k],
-                                       loop->vertices[(k + 1) % n]);
-        const auto [it, added] = face_of_edge.emplace(edge, face.region_label);
-        if (!added && it->second != face.region_label) {
-          out.push_back({it->second, face.region_label,
-                         brep.vertices[edge.first].uv,
-                         brep.vertices[edge.second].uv});
-        }
+    visit(face.region_label, face.outer);
+    for (const BRepLoop& hole : face.holes) visit(face.region_label, hole);
+  }
+}
+
+// Edges two faces' loops run along in the same direction: they overlap on
+// its left (the image's v axis points down: left seen from the sensor is
+// (d.y, -d.x)), at a point a 1/1024 of the edge's length from its middle.
+void EdgesRunOneWay(const BRep& brep, std::vector<Overlap>* out) {
+  std::map<std::pair<int, int>, int> face_of_edge;
+  ForEachLoop(brep, [&](int label, const BRepLoop& loop) {
+    const size_t n = loop.vertices.size();
+    for (size_t k = 0; k < n; ++k) {
+      const std::pair<int, int> edge(loop.vertices[k],
+                                     loop.vertices[(k + 1) % n]);
+      const auto [it, added] = face_of_edge.emplace(edge, label);
+      if (added || it->second == label) continue;
+      const Eigen::Vector2d& from = brep.vertices[edge.first].uv;
+      const Eigen::Vector2d d = brep.vertices[edge.second].uv - from;
+      out->push_back({label,
+                      {it->second},
+                      from + 0.5 * d + Eigen::Vector2d(d.y(), -d.x()) / 1024});
+    }
+  });
+}
+
+// Vertices whose corners close a fan around them and have corners besides:
+// those lie in the fan's faces (the faces' angles there add up to more than
+// a turn), and Surface_mesh cannot take such a vertex. The point is just
+// inside the extra corner, along the sum of its edges' inward normals
+// (inside whether the corner is convex or reflex).
+void OverfullVertices(const BRep& brep, std::vector<Overlap>* out) {
+  struct Corner {
+    int label, from, to;
+  };
+  std::map<int, std::vector<Corner>> corners_at;
+  ForEachLoop(brep, [&](int label, const BRepLoop& loop) {
+    const size_t n = loop.vertices.size();
+    for (size_t k = 0; k < n; ++k) {
+      corners_at[loop.vertices[k]].push_back(
+          {label, loop.vertices[(k + n - 1) % n], loop.vertices[(k + 1) % n]});
+    }
+  });
+  for (const auto& [v, corners] : corners_at) {
+    if (corners.size() < 4) continue;  // a fan of 3 and one more at least
+    // The corner across each corner's outgoing edge comes in along it.
+    std::map<int, size_t> coming_from;
+    for (size_t c = 0; c < corners.size(); ++c) {
+      coming_from.emplace(corners[c].from, c);
+    }
+    for (size_t start = 0; start < corners.size(); ++start) {
+      std::vector<bool> in_fan(corners.size(), false);
+      size_t c = start;
+      size_t steps = 0;
+      while (!in_fan[c] && steps++ < corners.size()) {
+        in_fan[c] = true;
+        const auto next = coming_from.find(corners[c].to);
+        if (next == coming_from.end()) break;
+        c = next->second;
       }
+      if (c != start || !in_fan[c] || steps < 2) continue;  // no closed fan
+      std::vector<int> fan_labels;
+      for (size_t k = 0; k < corners.size(); ++k) {
+        if (in_fan[k]) fan_labels.push_back(corners[k].label);
+      }
+      const Eigen::Vector2d& at = brep.vertices[v].uv;
+      for (size_t k = 0; k < corners.size(); ++k) {
+        if (in_fan[k]) continue;
+        const Eigen::Vector2d in = at - brep.vertices[corners[k].from].uv;
+        const Eigen::Vector2d go = brep.vertices[corners[k].to].uv - at;
+        const Eigen::Vector2d inward =
+            Eigen::Vector2d(in.y(), -in.x()).normalized() +
+            Eigen::Vector2d(go.y(), -go.x()).normalized();
+        if (!(inward.norm() > 0.0)) continue;
+        const double reach = std::min(in.norm(), go.norm()) / 1024;
+        out->push_back(
+            {corners[k].label, fan_labels, at + reach * inward.normalized()});
+      }
+      break;  // one fan per vertex
     }
   }
+}
+
+std::vector<Overlap> FindOverlaps(const BRep& brep) {
+  std::vector<Overlap> out;
+  EdgesRunOneWay(brep, &out);
+  OverfullVertices(brep, &out);
   return out;
 }
 
-// The region labels of faces whose loops run along one edge in the same
-// direction as another face's.
-std::vector<int> FacesSharingAnEdgeOneWay(const BRep& brep) {
+// The region labels of the faces of the overlaps.
+std::vector<int> OverlappingFaces(const std::vector<Overlap>& overlaps) {
   std::set<int> out;
-  for (const OneWayEdge& e : EdgesRunOneWay(brep)) {
-    out.insert(e.first_label);
-    out.insert(e.second_label);
+  for (const Overlap& o : overlaps) {
+    out.insert(o.extra_label);
+    out.insert(o.other_labels.begin(), o.other_labels.end());
   }
   return std::vector<int>(out.begin(), out.end());
 }
 
-// Drops, for each edge two faces still run along one way, the components
-// of the face with fewer pixels that cover the ground just left of it (the
-// last resort that keeps faces from overlapping). Returns whether any went.
-bool DropOverlappingComponents(const ExactStageInput& input, const BRep& brep,
+// Drops, for each place two faces still overlap, the components of the
+// face with fewer pixels that cover it (the last resort that keeps faces
+// from overlapping). Returns whether any went.
+bool DropOverlappingComponents(const ExactStageInput& input,
+                               const std::vector<Overlap>& overlaps,
                                std::vector<FaceArrangement>* arrangements) {
   const std::map<int, int> index_of_label = FaceIndexOfLabel(input);
   bool dropped = false;
-  for (const OneWayEdge& e : EdgesRunOneWay(brep)) {
-    const int a = index_of_label.at(e.first_label);
-    const int b = index_of_label.at(e.second_label);
+  for (const Overlap& o : overlaps) {
+    const Point2 point(o.beside_uv.x(), o.beside_uv.y());
+    const int a = index_of_label.at(o.extra_label);
+    // The first other face that covers the point (an edge's: its one).
+    int b = -1;
+    for (int label : o.other_labels) {
+      const int f = index_of_label.at(label);
+      if (f != a && Covers((*arrangements)[f].components, point)) {
+        b = f;
+        break;
+      }
+    }
+    if (b < 0) continue;
     const int f =
         input.faces[a].pixel_count <= input.faces[b].pixel_count ? a : b;
-    // A point a 1/1024 of the edge's length left of its middle (the image's
-    // v axis points down: left seen from the sensor is (d.y, -d.x)).
-    const Eigen::Vector2d d = e.to_uv - e.from_uv;
-    const Eigen::Vector2d beside =
-        0.5 * (e.from_uv + e.to_uv) + Eigen::Vector2d(d.y(), -d.x()) / 1024;
     std::vector<ImageFace>& components = (*arrangements)[f].components;
-    const Point2 point(beside.x(), beside.y());
     for (size_t k = components.size(); k-- > 0;) {
       if (!Covers({components[k]}, point)) continue;
       components.erase(components.begin() + k);
@@ -502,8 +578,10 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
   result.brep = assemble();
   // Two faces that still run along one edge the same way overlap beside it
   // (a cell across a roof line that the other face covers only near one
-  // end): those faces are arranged strictly, and the B-rep assembled again.
-  const std::vector<int> overlapping = FacesSharingAnEdgeOneWay(result.brep);
+  // end), and so do faces whose corners at a vertex add up to more than a
+  // turn: those faces are arranged strictly, and the B-rep assembled again.
+  const std::vector<int> overlapping =
+      OverlappingFaces(FindOverlaps(result.brep));
   if (!overlapping.empty()) {
     const std::map<int, int> index_of_label = FaceIndexOfLabel(input);
     for (int label : overlapping) {
@@ -514,7 +592,8 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
           ArrangeFace(input, f, boxes[f], lines, options, rules[f]);
     }
     result.brep = assemble();
-    if (DropOverlappingComponents(input, result.brep, &arrangements)) {
+    if (DropOverlappingComponents(input, FindOverlaps(result.brep),
+                                  &arrangements)) {
       result.brep = assemble();
     }
   }
