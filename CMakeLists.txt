@@ -18,8 +18,11 @@ option(RANGEBREP_BUILD_TESTS "Build the gtest suite" ON)
 option(RANGEBREP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+# libpng and libtiff directly, not OpenCV's imgcodecs: that pulls in some 130
+# shared libraries (DICOM, HEIF, ...) whose loading and initialisers took
+# 0.1 s of every run of the command line, more than a reconstruction.
 find_package(PNG REQUIRED)
+find_package(TIFF REQUIRED)
 find_package(CGAL 5.5 REQUIRED)
 # CGAL single-threaded, in every translation unit alike (one definition of
 # its templates): its lazy exact numbers then skip std::call_once, whose

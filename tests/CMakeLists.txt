@@ -2,6 +2,9 @@
 # CTest one by one. RANGEBREP_SHARED_DIR points at ../shared, which tests
 # that use it check for and skip themselves without.
 include(GoogleTest)
+# OpenCV writes the TIFF and reads the colour PNG fixtures of the io tests:
+# an encoder and decoder independent of ours.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 file(GLOB RANGEBREP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(source ${RANGEBREP_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
@@ -15,7 +18,10 @@ foreach(source ${RANGEBREP_TEST_SOURCES})
   endif()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${lib} GTest::gtest_main
-    nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+    nlohmann_json::nlohmann_json)
+  if(name STREQUAL "io_grey_image_test" OR name STREQUAL "io_depth_input_test")
+    target_link_libraries(${name} PRIVATE ${OpenCV_LIBS} TIFF::TIFF)
+  endif()
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     RANGEBREP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

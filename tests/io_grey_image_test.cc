@@ -1,5 +1,6 @@
 // ReadGreyImage (PNG, PGM, TIFF), the PNG writers and ReadLabelImage.
 #include <gtest/gtest.h>
+#include <tiffio.h>
 
 #include <cmath>
 #include <cstdint>
@@ -225,6 +226,49 @@ TEST(IoGreyImageTest, Tiff16AndFloat) {
   image = ReadGreyImage(dir / "g.tif");
   EXPECT_EQ(image.bits, 8);
   EXPECT_EQ(image.values, std::vector<double>({3, 250}));
+}
+
+// Tiles (partly outside the image), LZW and big-endian samples: written
+// by libtiff, so the reader's tile path and byte order are checked too.
+TEST(IoGreyImageTest, TiledCompressedBigEndianTiff) {
+  TempDir dir;
+  const std::string path = dir / "tiled.tif";
+  constexpr int kWidth = 37, kHeight = 23, kTile = 16;
+  auto value = [](int u, int v) { return static_cast<uint16_t>(u * 1000 + v); };
+  TIFF* tiff = TIFFOpen(path.c_str(), "wb");
+  ASSERT_NE(tiff, nullptr);
+  TIFFSetField(tiff, TIFFTAG_IMAGEWIDTH, kWidth);
+  TIFFSetField(tiff, TIFFTAG_IMAGELENGTH, kHeight);
+  TIFFSetField(tiff, TIFFTAG_BITSPERSAMPLE, 16);
+  TIFFSetField(tiff, TIFFTAG_SAMPLESPERPIXEL, 1);
+  TIFFSetField(tiff, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
+  TIFFSetField(tiff, TIFFTAG_COMPRESSION, COMPRESSION_LZW);
+  TIFFSetField(tiff, TIFFTAG_TILEWIDTH, kTile);
+  TIFFSetField(tiff, TIFFTAG_TILELENGTH, kTile);
+  std::vector<uint16_t> tile(kTile * kTile);
+  for (int y = 0; y < kHeight; y += kTile) {
+    for (int x = 0; x < kWidth; x += kTile) {
+      for (int k = 0; k < kTile * kTile; ++k) {
+        tile[k] = value(x + k % kTile, y + k / kTile);
+      }
+      ASSERT_GE(TIFFWriteTile(tiff, tile.data(), x, y, 0, 0), 0);
+    }
+  }
+  TIFFClose(tiff);
+  ASSERT_EQ(ReadText(path).substr(0, 2), "MM");
+  const GreyImage image = ReadGreyImage(path);
+  ASSERT_EQ(image.width, kWidth);
+  ASSERT_EQ(image.height, kHeight);
+  EXPECT_EQ(image.bits, 16);
+  for (int v = 0; v < kHeight; ++v) {
+    for (int u = 0; u < kWidth; ++u) {
+      ASSERT_EQ(image.values[v * kWidth + u], value(u, v)) << u << "," << v;
+    }
+  }
+  // Cut inside the compressed tiles: refused, naming the file.
+  const std::string bytes = ReadText(path);
+  WriteText(dir / "cut.tif", bytes.substr(0, bytes.size() / 2));
+  ExpectRefused(dir / "cut.tif", "TIFF");
 }
 
 // A little-endian TIFF header and IFD with LONG width, height and SHORT

@@ -14,4 +14,4 @@ rangebrep_stage(io SOURCES
     ply_read.cc
     mesh_io.cc
   DEPENDS rangebrep_camera
-  PRIVATE_DEPENDS PNG::PNG ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+  PRIVATE_DEPENDS PNG::PNG TIFF::TIFF nlohmann_json::nlohmann_json)

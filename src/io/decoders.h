@@ -33,19 +33,6 @@ GreyImage DecodeGreyImage(const std::string& bytes, const std::string& path,
 void CheckImageSize(const std::string& path, const std::string& what,
                     int64_t width, int64_t height, int64_t max_pixels);
 
-// Silences OpenCV's own logging while alive: a bad file is reported once, by
-// our InputError, not also by OpenCV warnings on stderr.
-class QuietOpenCv {
- public:
-  QuietOpenCv();
-  ~QuietOpenCv();
-  QuietOpenCv(const QuietOpenCv&) = delete;
-  QuietOpenCv& operator=(const QuietOpenCv&) = delete;
-
- private:
-  int previous_;
-};
-
 }  // namespace rangebrep::io_internal
 
 #endif  // RANGEBREP_IO_DECODERS_H_

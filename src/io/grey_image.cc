@@ -1,6 +1,5 @@
 // ReadGreyImage and ReadLabelImage: the format is chosen by the first bytes.
 #include <cstdint>
-#include <opencv2/core/utils/logger.hpp>
 #include <string>
 
 #include "io/decoders.h"
@@ -24,15 +23,6 @@ void CheckImageSize(const std::string& path, const std::string& what,
                                std::to_string(height) + " (limit " +
                                std::to_string(max_pixels) + " pixels)");
   }
-}
-
-QuietOpenCv::QuietOpenCv()
-    : previous_(static_cast<int>(cv::utils::logging::setLogLevel(
-          cv::utils::logging::LOG_LEVEL_SILENT))) {}
-
-QuietOpenCv::~QuietOpenCv() {
-  cv::utils::logging::setLogLevel(
-      static_cast<cv::utils::logging::LogLevel>(previous_));
 }
 
 GreyImage DecodeGreyImage(const std::string& bytes, const std::string& path,

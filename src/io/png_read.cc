@@ -1,5 +1,5 @@
 // PNG grey images: the IHDR is checked here first (size, colour type), so
-// OpenCV only ever decodes what we accept.
+// libpng only ever decodes what we accept.
 #include <png.h>
 
 #include <csetjmp>

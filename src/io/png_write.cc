@@ -1,7 +1,8 @@
-// PNG writers: encoded in memory by OpenCV, then written atomically.
+// PNG writers: encoded in memory by libpng, then written atomically.
+#include <png.h>
+
+#include <csetjmp>
 #include <cstdint>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,19 +25,76 @@ void CheckPixels(const char* function, int width, int height, size_t size,
   }
 }
 
-void EncodeAndWrite(const std::string& path, const cv::Mat& mat) {
-  std::vector<uchar> encoded;
-  bool ok = false;
-  {
-    io_internal::QuietOpenCv quiet;
-    try {
-      ok = cv::imencode(".png", mat, encoded);
-    } catch (const cv::Exception& e) {
-      throw InputError(path, "cannot encode PNG (" + e.msg + ")");
+struct PngSink {
+  std::jmp_buf jump;
+  std::string message;
+  std::string encoded;
+};
+
+void OnPngError(png_structp png, png_const_charp message) {
+  auto* sink = static_cast<PngSink*>(png_get_error_ptr(png));
+  sink->message = message;
+  std::longjmp(sink->jump, 1);
+}
+
+void OnPngWarning(png_structp, png_const_charp) {}
+
+void WritePngData(png_structp png, png_bytep data, png_size_t length) {
+  static_cast<PngSink*>(png_get_io_ptr(png))
+      ->encoded.append(reinterpret_cast<const char*>(data), length);
+}
+
+void FlushPngData(png_structp) {}
+
+// Encodes rows (big-endian samples, as PNG stores them) into sink->encoded.
+// Returns "" or libpng's description of the problem. Nothing with a
+// destructor is made between setjmp and longjmp.
+std::string EncodePng(int width, int height, int bit_depth, int colour_type,
+                      png_bytep* rows, PngSink* sink) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, sink,
+                                            OnPngError, OnPngWarning);
+  if (png == nullptr) return "cannot start the PNG encoder";
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr || setjmp(sink->jump)) {
+    png_destroy_write_struct(&png, &info);
+    return sink->message.empty() ? "cannot encode" : sink->message;
+  }
+  png_set_write_fn(png, sink, WritePngData, FlushPngData);
+  png_set_IHDR(png, info, width, height, bit_depth, colour_type,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  png_write_image(png, rows);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return "";
+}
+
+// The samples (channels per pixel, 8 or 16 bits) as a PNG file at path.
+template <typename Sample>
+void EncodeAndWrite(const std::string& path, int width, int height,
+                    int channels, int colour_type,
+                    const std::vector<Sample>& samples) {
+  constexpr int kBytes = sizeof(Sample);
+  const size_t row_bytes = static_cast<size_t>(width) * channels * kBytes;
+  std::vector<uint8_t> bytes(row_bytes * height);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    if (kBytes == 2) {
+      bytes[2 * i] = static_cast<uint8_t>(samples[i] >> 8);
+      bytes[2 * i + 1] = static_cast<uint8_t>(samples[i] & 0xff);
+    } else {
+      bytes[i] = static_cast<uint8_t>(samples[i]);
     }
   }
-  if (!ok) throw InputError(path, "cannot encode PNG");
-  WriteFileAtomic(path, std::string(encoded.begin(), encoded.end()));
+  std::vector<png_bytep> rows(static_cast<size_t>(height));
+  for (size_t v = 0; v < rows.size(); ++v) rows[v] = &bytes[v * row_bytes];
+  PngSink sink;
+  const std::string problem =
+      EncodePng(width, height, 8 * kBytes, colour_type, rows.data(), &sink);
+  if (!problem.empty()) {
+    throw InputError(path, "cannot encode PNG (" + problem + ")");
+  }
+  WriteFileAtomic(path, sink.encoded);
 }
 
 }  // namespace
@@ -44,33 +102,19 @@ void EncodeAndWrite(const std::string& path, const cv::Mat& mat) {
 void WritePng16(const std::string& path, int width, int height,
                 const std::vector<uint16_t>& pixels) {
   CheckPixels("WritePng16", width, height, pixels.size(), 1);
-  // OpenCV only reads the buffer here.
-  const cv::Mat mat(height, width, CV_16UC1,
-                    const_cast<uint16_t*>(pixels.data()));
-  EncodeAndWrite(path, mat);
+  EncodeAndWrite(path, width, height, 1, PNG_COLOR_TYPE_GRAY, pixels);
 }
 
 void WritePng8(const std::string& path, int width, int height,
                const std::vector<uint8_t>& pixels) {
   CheckPixels("WritePng8", width, height, pixels.size(), 1);
-  const cv::Mat mat(height, width, CV_8UC1,
-                    const_cast<uint8_t*>(pixels.data()));
-  EncodeAndWrite(path, mat);
+  EncodeAndWrite(path, width, height, 1, PNG_COLOR_TYPE_GRAY, pixels);
 }
 
 void WritePngRgb(const std::string& path, int width, int height,
                  const std::vector<uint8_t>& rgb) {
   CheckPixels("WritePngRgb", width, height, rgb.size(), 3);
-  // OpenCV stores colour as B, G, R.
-  cv::Mat bgr(height, width, CV_8UC3);
-  size_t i = 0;
-  for (int v = 0; v < height; ++v) {
-    auto* row = bgr.ptr<cv::Vec3b>(v);
-    for (int u = 0; u < width; ++u, i += 3) {
-      row[u] = cv::Vec3b(rgb[i + 2], rgb[i + 1], rgb[i]);
-    }
-  }
-  EncodeAndWrite(path, bgr);
+  EncodeAndWrite(path, width, height, 3, PNG_COLOR_TYPE_RGB, rgb);
 }
 
 }  // namespace rangebrep

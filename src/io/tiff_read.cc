@@ -1,12 +1,15 @@
 // TIFF grey images (8/16-bit unsigned, 32-bit float, one channel). The
-// first IFD is read here to check size and sample format before OpenCV
+// first IFD is read here to check size and sample format before libtiff
 // decodes anything.
+#include <tiffio.h>
+
 #include <algorithm>
+#include <cstdarg>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <vector>
 
 #include "io/byte_reader.h"
 #include "io/decoders.h"
@@ -75,6 +78,124 @@ TiffInfo ReadFirstIfd(const std::string& bytes, const std::string& path) {
   return info;
 }
 
+// The file's bytes as libtiff's client I/O (read only).
+struct TiffSource {
+  const std::string* bytes;
+  toff_t offset = 0;
+  std::string problem;  // libtiff's first error message
+};
+
+tsize_t ReadTiff(thandle_t handle, tdata_t out, tsize_t size) {
+  auto* source = static_cast<TiffSource*>(handle);
+  const toff_t left = source->bytes->size() -
+                      std::min<toff_t>(source->offset, source->bytes->size());
+  const toff_t n = std::min<toff_t>(left, static_cast<toff_t>(size));
+  std::memcpy(out, source->bytes->data() + source->offset, n);
+  source->offset += n;
+  return static_cast<tsize_t>(n);
+}
+
+tsize_t WriteTiff(thandle_t, tdata_t, tsize_t) { return 0; }
+
+toff_t SeekTiff(thandle_t handle, toff_t offset, int whence) {
+  auto* source = static_cast<TiffSource*>(handle);
+  if (whence == SEEK_CUR) offset += source->offset;
+  if (whence == SEEK_END) offset += source->bytes->size();
+  source->offset = offset;
+  return offset;
+}
+
+int CloseTiff(thandle_t) { return 0; }
+
+toff_t TiffSize(thandle_t handle) {
+  return static_cast<TiffSource*>(handle)->bytes->size();
+}
+
+int MapTiff(thandle_t, tdata_t*, toff_t*) { return 0; }
+void UnmapTiff(thandle_t, tdata_t, toff_t) {}
+
+// Keeps libtiff's first error for our message, and prints nothing.
+int OnTiffError(TIFF*, void* user_data, const char*, const char* format,
+                va_list args) {
+  auto* source = static_cast<TiffSource*>(user_data);
+  if (source->problem.empty()) {
+    char text[256];
+    std::vsnprintf(text, sizeof text, format, args);
+    source->problem = text;
+  }
+  return 1;
+}
+
+int OnTiffWarning(TIFF*, void*, const char*, const char*, va_list) { return 1; }
+
+// Decodes the first image's samples (sample_bytes each, width x height,
+// strips or tiles, any codec libtiff has) into out, row by row. Returns ""
+// or what went wrong.
+std::string DecodeTiffPixels(const std::string& bytes, int64_t width,
+                             int64_t height, int sample_bytes,
+                             std::vector<uint8_t>* out) {
+  TiffSource source{&bytes, 0, ""};
+  TIFFOpenOptions* options = TIFFOpenOptionsAlloc();
+  TIFFOpenOptionsSetErrorHandlerExtR(options, OnTiffError, &source);
+  TIFFOpenOptionsSetWarningHandlerExtR(options, OnTiffWarning, &source);
+  TIFF* tiff =
+      TIFFClientOpenExt("memory", "rm", &source, ReadTiff, WriteTiff, SeekTiff,
+                        CloseTiff, TiffSize, MapTiff, UnmapTiff, options);
+  TIFFOpenOptionsFree(options);
+  if (tiff == nullptr) {
+    return source.problem.empty() ? "cannot open" : source.problem;
+  }
+  uint32_t w = 0, h = 0;
+  uint16_t bits = 0, samples = 0;
+  TIFFGetField(tiff, TIFFTAG_IMAGEWIDTH, &w);
+  TIFFGetField(tiff, TIFFTAG_IMAGELENGTH, &h);
+  TIFFGetFieldDefaulted(tiff, TIFFTAG_BITSPERSAMPLE, &bits);
+  TIFFGetFieldDefaulted(tiff, TIFFTAG_SAMPLESPERPIXEL, &samples);
+  if (w != width || h != height || bits != 8 * sample_bytes || samples != 1) {
+    TIFFClose(tiff);
+    return "the decoder reads another size or sample type than the header "
+           "gives";
+  }
+  const size_t row_bytes = static_cast<size_t>(width) * sample_bytes;
+  out->assign(row_bytes * height, 0);
+  bool ok = true;
+  if (TIFFIsTiled(tiff)) {
+    uint32_t tile_w = 0, tile_h = 0;
+    TIFFGetField(tiff, TIFFTAG_TILEWIDTH, &tile_w);
+    TIFFGetField(tiff, TIFFTAG_TILELENGTH, &tile_h);
+    const tmsize_t tile_bytes = TIFFTileSize(tiff);
+    if (tile_w == 0 || tile_h == 0 ||
+        tile_bytes != static_cast<tmsize_t>(tile_w) * tile_h * sample_bytes) {
+      TIFFClose(tiff);
+      return "unsupported tile layout";
+    }
+    std::vector<uint8_t> tile(static_cast<size_t>(tile_bytes));
+    for (uint32_t y = 0; ok && y < h; y += tile_h) {
+      for (uint32_t x = 0; ok && x < w; x += tile_w) {
+        ok = TIFFReadTile(tiff, tile.data(), x, y, 0, 0) >= 0;
+        const uint32_t cols = std::min(tile_w, w - x);
+        for (uint32_t r = 0; ok && r < tile_h && y + r < h; ++r) {
+          std::memcpy(
+              out->data() + (y + r) * row_bytes + x * sample_bytes,
+              tile.data() + static_cast<size_t>(r) * tile_w * sample_bytes,
+              static_cast<size_t>(cols) * sample_bytes);
+        }
+      }
+    }
+  } else {
+    if (TIFFScanlineSize(tiff) != static_cast<tmsize_t>(row_bytes)) {
+      TIFFClose(tiff);
+      return "unsupported strip layout";
+    }
+    for (uint32_t y = 0; ok && y < h; ++y) {
+      ok = TIFFReadScanline(tiff, out->data() + y * row_bytes, y, 0) >= 0;
+    }
+  }
+  TIFFClose(tiff);
+  if (!ok) return source.problem.empty() ? "cannot decode" : source.problem;
+  return "";
+}
+
 }  // namespace
 
 bool HasTiffMagic(const std::string& bytes) {
@@ -127,42 +248,32 @@ GreyImage DecodeTiff(const std::string& bytes, const std::string& path,
     throw InputError(path, "TIFF file too large to decode (over 2 GB)");
   }
 
-  cv::Mat mat;
-  {
-    QuietOpenCv quiet;
-    try {
-      const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1,
-                           const_cast<char*>(bytes.data()));
-      mat = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception& e) {
-      throw InputError(path, "corrupt TIFF data (" + e.msg + ")");
-    }
-  }
-  if (mat.empty()) throw InputError(path, "corrupt or truncated TIFF data");
-  const int want = is_float ? CV_32FC1 : info.bits == 16 ? CV_16UC1 : CV_8UC1;
-  if (mat.type() != want || mat.cols != info.width || mat.rows != info.height) {
-    throw InputError(path,
-                     "TIFF decoded to something other than its header "
-                     "says (corrupt data or an unsupported variant)");
+  const int sample_bytes = static_cast<int>(info.bits / 8);
+  std::vector<uint8_t> pixels;
+  const std::string problem =
+      DecodeTiffPixels(bytes, info.width, info.height, sample_bytes, &pixels);
+  if (!problem.empty()) {
+    throw InputError(path, "corrupt or truncated TIFF data (" + problem + ")");
   }
   GreyImage out;
-  out.width = mat.cols;
-  out.height = mat.rows;
+  out.width = static_cast<int>(info.width);
+  out.height = static_cast<int>(info.height);
   out.bits = static_cast<int>(info.bits);
   out.is_float = is_float;
   out.values.resize(static_cast<size_t>(out.width) * out.height);
-  size_t i = 0;
-  for (int v = 0; v < mat.rows; ++v) {
-    for (int u = 0; u < mat.cols; ++u) {
-      double value;
-      if (is_float) {
-        value = mat.at<float>(v, u);
-      } else if (info.bits == 16) {
-        value = mat.at<uint16_t>(v, u);
-      } else {
-        value = mat.at<uint8_t>(v, u);
-      }
-      out.values[i++] = value;
+  // libtiff gives the samples in the machine's byte order.
+  for (size_t i = 0; i < out.values.size(); ++i) {
+    const uint8_t* sample = pixels.data() + i * sample_bytes;
+    if (is_float) {
+      float value;
+      std::memcpy(&value, sample, sizeof value);
+      out.values[i] = value;
+    } else if (sample_bytes == 2) {
+      uint16_t value;
+      std::memcpy(&value, sample, sizeof value);
+      out.values[i] = value;
+    } else {
+      out.values[i] = *sample;
     }
   }
   return out;
