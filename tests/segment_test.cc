@@ -311,6 +311,65 @@ TEST(SplitCreasedRegions, SplitsAShallowCreaseAndNotNoise) {
   EXPECT_THROW(bad.Check(), std::invalid_argument);
 }
 
+// Two faces a few degrees apart, their border a straight line: the smaller
+// region's plane, moved so that the planes meet 3 pixels off the border, is
+// turned back onto the plane its points lie on, through the larger's line
+// under the border. Planes 30 degrees apart are left as they are.
+TEST(AlignCreasePlanes, TurnsTheSmallerPlaneToMeetOnTheBorder) {
+  for (const double crease_deg : {5.0, 30.0}) {
+    const double slope_a = 0.2;
+    const double slope_b =
+        std::tan(std::atan(slope_a) + crease_deg * M_PI / 180.0);
+    const double border_u = 49.5;  // between the columns 49 and 50
+    const PointGrid g = Grid(Ortho(80, 60), [&](int u, int) {
+      return u < 50 ? 100.0 + u * slope_a
+                    : 100.0 + border_u * slope_a + (u - border_u) * slope_b;
+    });
+    Segmentation seg;
+    seg.width = g.width;
+    seg.height = g.height;
+    seg.labels.resize(g.width * g.height);
+    for (int v = 0; v < g.height; ++v) {
+      for (int u = 0; u < g.width; ++u)
+        seg.labels[g.Index(u, v)] = u < 50 ? 1 : 2;
+    }
+    auto plane_of = [&](double slope, int u0) {
+      Region r;
+      const Eigen::Vector3d on = g.point_cam[g.Index(u0, 30)];
+      r.plane.normal_cam = Eigen::Vector3d(slope, 0, -1).normalized();
+      r.plane.d = -r.plane.normal_cam.dot(on);
+      r.centroid_cam = on;
+      return r;
+    };
+    Region a = plane_of(slope_a, 20), b = plane_of(slope_b, 65);
+    a.label = 1, a.pixel_count = 50 * 60;
+    b.label = 2, b.pixel_count = 30 * 60;
+    const Plane true_b = b.plane;
+    // Shifted so far along its normal that the planes meet 3 px off.
+    const double shift =
+        3.0 * (slope_b - slope_a) / Eigen::Vector2d(slope_b, 1).norm();
+    b.plane.d += shift;
+    seg.regions = {a, b};
+    const std::vector<RegionAdjacency> adjacency = {
+        {1, 2, BorderKind::kRoof, 60}};
+    CreasePlaneOptions options;
+    const int moved = AlignCreasePlanes(g, adjacency, 0.05, options, &seg);
+    if (crease_deg > options.max_angle_deg) {
+      EXPECT_EQ(moved, 0);
+      EXPECT_EQ(seg.regions[1].plane.d, true_b.d + shift);
+      continue;
+    }
+    ASSERT_EQ(moved, 1);
+    EXPECT_EQ(seg.regions[0].plane.d, a.plane.d);  // the larger stays
+    EXPECT_LT((seg.regions[1].plane.normal_cam - true_b.normal_cam).norm(),
+              1e-9);
+    EXPECT_NEAR(seg.regions[1].plane.d, true_b.d, 1e-9);
+  }
+  CreasePlaneOptions bad;
+  bad.max_angle_deg = 0;
+  EXPECT_THROW(bad.Check(), std::invalid_argument);
+}
+
 TEST(RegionOptions, CheckRefusesNonsense) {
   RegionOptions options;
   options.merge_rms_factor = 0.5;

@@ -164,6 +164,34 @@ std::vector<RegionAdjacency> FindAdjacency(
     const PointGrid& grid, const JumpEdgeMap& jumps,
     const Segmentation& segmentation, const AdjacencyOptions& options = {});
 
+// Two adjacent regions whose planes are within max_angle_deg meet on a line
+// that the least change of either plane moves far (it is ill-conditioned):
+// their fitted planes' intersection can lie pixels away from the border the
+// pixels show. Where it misses a straight border (at least
+// min_border_samples samples, their rms from the border's line at most
+// max_border_rms_px) by more than min_offset_px on average, the region with
+// fewer pixels takes the plane through the other's plane's line under the
+// border that fits its points best, when that raises its rms by at most
+// max_rms_rise_sigmas noise sigmas (else the larger region tries). Each
+// region's plane moves at most once (thesis 3.2.7 compares the roof line
+// with the border; this makes the two agree).
+struct CreasePlaneOptions {
+  bool enabled = true;
+  double max_angle_deg = 12.0;
+  int min_border_samples = 20;
+  double max_border_rms_px = 2.0;
+  double min_offset_px = 1.0;
+  double max_rms_rise_sigmas = 0.5;
+  void Check() const;  // throws std::invalid_argument
+};
+
+// Aligns segmentation's planes so (see CreasePlaneOptions; noise_sigma: the
+// depth noise along the ray). Returns how many planes moved.
+int AlignCreasePlanes(const PointGrid& grid,
+                      const std::vector<RegionAdjacency>& adjacency,
+                      double noise_sigma, const CreasePlaneOptions& options,
+                      Segmentation* segmentation);
+
 }  // namespace rangebrep
 
 #endif  // RANGEBREP_SEGMENT_H_

@@ -24,6 +24,8 @@ struct SegmentationOptions {
   // Then regions with a shallow crease split (on the finest scale's
   // normals).
   CreaseSplitOptions crease_split;
+  // And the planes of a shallow crease made to meet on its border.
+  CreasePlaneOptions crease_planes;
   JumpEdgeOptions jumps;
   // Normals and roof edges at each of these windows, coarse to fine
   // (normals.window is replaced by each in turn). The 3-pixel window seeds

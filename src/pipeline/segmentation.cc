@@ -34,6 +34,7 @@ void SegmentationOptions::Check() const {
   }
   jumps.Check();
   crease_split.Check();
+  crease_planes.Check();
   if (!(final_refit_sigmas >= 0.0)) {
     throw std::invalid_argument("segmentation: final_refit_sigmas < 0");
   }
@@ -100,6 +101,8 @@ SegmentationResult SegmentPointGrid(const PointGrid& input_grid,
   r.timings.roofs_ms = roofs_ms;
   r.timings.regions_ms = clock.LapMs() - roofs_ms;
   r.adjacency = FindAdjacency(grid, r.jumps, r.segmentation, options.adjacency);
+  AlignCreasePlanes(grid, r.adjacency, r.jumps.noise_sigma,
+                    options.crease_planes, &r.segmentation);
   r.timings.adjacency_ms = clock.LapMs();
   r.data_border = FindDataBorder(grid, options.data_border);
   r.jump_lines_all = DetectJumpLines(

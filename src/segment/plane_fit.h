@@ -28,6 +28,11 @@ class PointMoments {
   void Merge(const PointMoments& other);
   int count() const { return count_; }
   Eigen::Vector3d Centroid() const { return origin_ + sum_ / count_; }
+  // The points' covariance about their centroid (count() > 0).
+  Eigen::Matrix3d Covariance() const {
+    const Eigen::Vector3d mean = sum_ / count_;
+    return outer_ / count_ - mean * mean.transpose();
+  }
 
   // Mean squared distance of the points from a plane.
   double MeanSquaredDistance(const Plane& plane) const;
