@@ -224,6 +224,61 @@ bool FitBorderLine(const std::vector<Eigen::Vector2d>& border,
   return true;
 }
 
+// A border that is not straight as a whole (a face's outline around an
+// end, or along two sides) can still have a straight stretch that no jump
+// line covers (too short for Hough): the line through the most samples
+// within half a pixel, when it has at least min_border_line_samples of
+// them, refitted to them. Up to two such lines, the second from the samples
+// the first leaves. Deterministic: candidate lines through pairs of up to
+// kPairSamples evenly spaced samples.
+std::vector<Line2> FitBorderStretches(std::vector<Eigen::Vector2d> border,
+                                      const ExactStageOptions& options) {
+  constexpr int kPairSamples = 24;
+  constexpr double kInlierPx = 0.5;
+  std::vector<Line2> out;
+  const int min_samples = options.min_border_line_samples;
+  if (min_samples == 0) return out;
+  for (int round = 0; round < 2; ++round) {
+    const int n = static_cast<int>(border.size());
+    if (n < min_samples) break;
+    const int step = std::max(1, n / kPairSamples);
+    int best = 0;
+    Eigen::Vector3d best_line = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; i += step) {
+      for (int j = i + step; j < n; j += step) {
+        const Eigen::Vector2d d = border[j] - border[i];
+        if (d.squaredNorm() < 4.0) continue;  // too close to fix a direction
+        const Eigen::Vector2d normal =
+            Eigen::Vector2d(-d.y(), d.x()).normalized();
+        const double c = -normal.dot(border[i]);
+        int inliers = 0;
+        for (const Eigen::Vector2d& p : border) {
+          inliers += std::abs(normal.dot(p) + c) <= kInlierPx;
+        }
+        if (inliers > best) {
+          best = inliers;
+          best_line = {normal.x(), normal.y(), c};
+        }
+      }
+    }
+    if (best < min_samples) break;
+    std::vector<Eigen::Vector2d> inliers, rest;
+    for (const Eigen::Vector2d& p : border) {
+      (std::abs(best_line.head<2>().dot(p) + best_line.z()) <= kInlierPx
+           ? inliers
+           : rest)
+          .push_back(p);
+    }
+    ExactStageOptions fit_options = options;
+    fit_options.roof_support_px = 2 * kInlierPx;
+    Line2 line;
+    if (!FitBorderLine(inliers, fit_options, &line)) break;
+    out.push_back(line);
+    border = std::move(rest);
+  }
+  return out;
+}
+
 void AddUnique(const std::vector<CandidateLine>& lines, int id,
                std::vector<int>* face_lines) {
   const Line2& line = lines[id].line;
@@ -377,12 +432,27 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
                                                 samples->second, options));
       }
     }
+    if (separated) continue;
     Line2 line;
-    if (separated || !FitBorderLine(samples->second, options, &line)) continue;
-    const int id = static_cast<int>(out.lines.size());
-    out.lines.push_back({line, LineKind::kJump});
-    AddUnique(out.lines, id, &out.per_face[a->second]);
-    AddUnique(out.lines, id, &out.per_face[b->second]);
+    if (FitBorderLine(samples->second, options, &line)) {
+      const int id = static_cast<int>(out.lines.size());
+      out.lines.push_back({line, LineKind::kJump});
+      AddUnique(out.lines, id, &out.per_face[a->second]);
+      AddUnique(out.lines, id, &out.per_face[b->second]);
+      continue;
+    }
+    // A border straight only in stretches bounds the smaller face there
+    // (the larger, often the background around an object, would be cut by
+    // a line crossing it and lose the cells along it).
+    const int smaller =
+        input.faces[a->second].pixel_count <= input.faces[b->second].pixel_count
+            ? a->second
+            : b->second;
+    for (const Line2& stretch : FitBorderStretches(samples->second, options)) {
+      const int id = static_cast<int>(out.lines.size());
+      out.lines.push_back({stretch, LineKind::kJump});
+      AddUnique(out.lines, id, &out.per_face[smaller]);
+    }
   }
   DropFarLines(input, options, &out);
   return out;
