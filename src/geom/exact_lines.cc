@@ -228,8 +228,9 @@ bool FitBorderLine(const std::vector<Eigen::Vector2d>& border,
 // end, or along two sides) can still have a straight stretch that no jump
 // line covers (too short for Hough): the line through the most samples
 // within half a pixel, when it has at least min_border_line_samples of
-// them, refitted to them. Up to two such lines, the second from the samples
-// the first leaves. Deterministic: candidate lines through pairs of up to
+// them, refitted to them. Up to four such lines, each from the samples the
+// ones before leave (random scenes, corners found: 0.834 with none, 0.845
+// with two, 0.849 with four). Deterministic: candidate lines through pairs of up to
 // kPairSamples evenly spaced samples.
 std::vector<Line2> FitBorderStretches(std::vector<Eigen::Vector2d> border,
                                       const ExactStageOptions& options) {
@@ -238,7 +239,7 @@ std::vector<Line2> FitBorderStretches(std::vector<Eigen::Vector2d> border,
   std::vector<Line2> out;
   const int min_samples = options.min_border_line_samples;
   if (min_samples == 0) return out;
-  for (int round = 0; round < 2; ++round) {
+  for (int round = 0; round < 4; ++round) {
     const int n = static_cast<int>(border.size());
     if (n < min_samples) break;
     const int step = std::max(1, n / kPairSamples);
