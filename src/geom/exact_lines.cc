@@ -230,8 +230,12 @@ bool FitBorderLine(const std::vector<Eigen::Vector2d>& border,
 // within half a pixel, when it has at least min_border_line_samples of
 // them, refitted to them. Up to four such lines, each from the samples the
 // ones before leave (random scenes, corners found: 0.834 with none, 0.845
-// with two, 0.849 with four). Deterministic: candidate lines through pairs of up to
-// kPairSamples evenly spaced samples.
+// with two, 0.849 with four). Deterministic: candidate lines through pairs of
+// up to kPairSamples evenly spaced samples. See MakeCandidateLines (on 1,309
+// random scenes: 4 -> 20 -> 100, corners 0.8490, 0.8497, 0.8498, and an ABW
+// region lost at 100).
+constexpr int kStretchesForBothRatio = 20;
+
 std::vector<Line2> FitBorderStretches(std::vector<Eigen::Vector2d> border,
                                       const ExactStageOptions& options) {
   constexpr int kPairSamples = 24;
@@ -442,17 +446,22 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
       AddUnique(out.lines, id, &out.per_face[b->second]);
       continue;
     }
-    // A border straight only in stretches bounds the smaller face there
-    // (the larger, often the background around an object, would be cut by
-    // a line crossing it and lose the cells along it).
+    // A border straight only in stretches bounds the smaller face there,
+    // and the larger one too unless it has kStretchesForBothRatio times the
+    // pixels (the background around an object, which a line crossing it
+    // would cut, losing the cells along it).
     const int smaller =
         input.faces[a->second].pixel_count <= input.faces[b->second].pixel_count
             ? a->second
             : b->second;
+    const int larger = smaller == a->second ? b->second : a->second;
+    const bool both = input.faces[larger].pixel_count <=
+                      kStretchesForBothRatio * input.faces[smaller].pixel_count;
     for (const Line2& stretch : FitBorderStretches(samples->second, options)) {
       const int id = static_cast<int>(out.lines.size());
       out.lines.push_back({stretch, LineKind::kJump});
       AddUnique(out.lines, id, &out.per_face[smaller]);
+      if (both) AddUnique(out.lines, id, &out.per_face[larger]);
     }
   }
   DropFarLines(input, options, &out);
