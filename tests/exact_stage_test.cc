@@ -460,19 +460,20 @@ TEST(ExactStage, StripEndingWithNoLineOfItsOwnEndsAtItsPixels) {
   EXPECT_GE(StripSeen(in, no_box).second, 60);
 }
 
-// A triangle (face 2, z = 100) at the image's left edge, in front of face 1
-// (z = 200) all around it, with no jump line: its border with face 1 is
-// straight only in two stretches, its two free sides. Each stretch's line
-// bounds it, so its B-rep face covers its pixels and hardly any of face
-// 1's; without them (and without border lines at all) its pixel box leaves
-// it a rectangle over face 1.
-TEST(ExactStage, FaceWithoutJumpLinesIsBoundedByItsBorderStretches) {
+// A triangle (face 2, z = 100) at the image's left edge, with no jump line,
+// in front of face 1 (z = 200) all around it, or of unlabelled pixels: its
+// border there is straight only in two stretches, its two free sides.
+// Each stretch's line bounds it, so its B-rep face covers its pixels and
+// hardly any others; without them (and without border lines at all) its
+// pixel box leaves it a rectangle over face 1, or, with nothing around it,
+// its one cell is the whole image, too little of it its own to keep.
+ExactStageInput TriangleOn(int surround) {
   const int w = 100, h = 60;
   ExactStageInput in;
   in.camera = OrthoCamera(w, h);
   in.width = w;
   in.height = h;
-  in.labels.assign(w * h, 1);
+  in.labels.assign(w * h, surround);
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       // Below v = 10, left of the line from (60, 10) to (0, 50).
@@ -488,33 +489,49 @@ TEST(ExactStage, FaceWithoutJumpLinesIsBoundedByItsBorderStretches) {
     back.pixel_count += l == 1;
     front.pixel_count += l == 2;
   }
-  in.faces = {back, front};
-  RegionAdjacency adjacency;
-  adjacency.label_a = 1;
-  adjacency.label_b = 2;
-  adjacency.kind = BorderKind::kJump;
-  in.adjacency = {adjacency};
-  auto seen = [&](const ExactStageOptions& options) {
-    const ExactStageResult result = BuildBRep(in, options);
-    std::vector<int> face_of_polygon;
-    const PolygonMesh mesh = BRepToMesh(result.brep, &face_of_polygon);
-    EXPECT_EQ(CheckBRepMesh(result.brep, mesh, face_of_polygon), "");
-    const std::vector<int> back_labels =
-        RenderBRepLabels(result.brep, in.camera);
-    std::pair<int, int> own_and_foreign(0, 0);
-    for (size_t i = 0; i < in.labels.size(); ++i) {
-      const int f = back_labels[i];
-      if (f == 0 || result.brep.faces[f - 1].region_label != 2) continue;
-      ++(in.labels[i] == 2 ? own_and_foreign.first : own_and_foreign.second);
-    }
-    return own_and_foreign;
-  };
-  const auto [own, foreign] = seen(ExactStageOptions());
-  EXPECT_GE(own, front.pixel_count * 95 / 100) << front.pixel_count;
-  EXPECT_LE(foreign, front.pixel_count * 3 / 100);
-  ExactStageOptions no_border_lines;
-  no_border_lines.min_border_line_samples = 0;
-  EXPECT_GE(seen(no_border_lines).second, front.pixel_count / 5);
+  in.faces = {front};
+  if (surround == 1) {
+    in.faces.push_back(back);
+    RegionAdjacency adjacency;
+    adjacency.label_a = 1;
+    adjacency.label_b = 2;
+    adjacency.kind = BorderKind::kJump;
+    in.adjacency = {adjacency};
+  }
+  return in;
+}
+
+// The triangle's pixels its B-rep face covers, and the others it covers.
+std::pair<int, int> TriangleSeen(const ExactStageInput& in,
+                                 const ExactStageOptions& options) {
+  const ExactStageResult result = BuildBRep(in, options);
+  std::vector<int> face_of_polygon;
+  const PolygonMesh mesh = BRepToMesh(result.brep, &face_of_polygon);
+  EXPECT_EQ(CheckBRepMesh(result.brep, mesh, face_of_polygon), "");
+  const std::vector<int> back = RenderBRepLabels(result.brep, in.camera);
+  std::pair<int, int> own_and_other(0, 0);
+  for (size_t i = 0; i < in.labels.size(); ++i) {
+    const int f = back[i];
+    if (f == 0 || result.brep.faces[f - 1].region_label != 2) continue;
+    ++(in.labels[i] == 2 ? own_and_other.first : own_and_other.second);
+  }
+  return own_and_other;
+}
+
+TEST(ExactStage, FaceWithoutJumpLinesIsBoundedByItsBorderStretches) {
+  for (int surround : {1, 0}) {
+    const ExactStageInput in = TriangleOn(surround);
+    const int pixels = in.faces[0].pixel_count;
+    const auto [own, other] = TriangleSeen(in, ExactStageOptions());
+    EXPECT_GE(own, pixels * 95 / 100) << surround;
+    EXPECT_LE(other, pixels * 3 / 100) << surround;
+    ExactStageOptions no_border_lines;
+    no_border_lines.min_border_line_samples = 0;
+    const auto [own_without, other_without] = TriangleSeen(in, no_border_lines);
+    EXPECT_TRUE(own_without < pixels / 2 || other_without >= pixels / 5)
+        << surround << ": " << own_without << " own, " << other_without
+        << " other";
+  }
 }
 
 }  // namespace

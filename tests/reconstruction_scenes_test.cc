@@ -124,7 +124,7 @@ TEST(ReconstructionScenes, BundledScenes) {
   });
   EXPECT_GE(scenes, 14);
   EXPECT_GE(totals.big_correct, totals.big_faces - 2);
-  // 154 of 162 today; issue 4 asks for 0.95.
+  // 155 of 162 today; issue 4 asks for 0.95.
   ExpectTotals(totals, 0.94);
 }
 
@@ -135,8 +135,8 @@ TEST(ReconstructionScenes, SharedScenes) {
     ExpectMissed(kSharedShortfall, name, Score(scenes + "/" + name, &totals));
   });
   EXPECT_GT(totals.big_faces, 40);
-  // 101 of 107 today; issue 4 asks for 0.95.
-  ExpectTotals(totals, 0.93);
+  // 102 of 107 today (0.953); issue 4 asks for 0.95.
+  ExpectTotals(totals, 0.94);
 }
 
 // Scenes a sweep of random scenes found the reconstruction failing on

@@ -236,11 +236,16 @@ bool FitBorderLine(const std::vector<Eigen::Vector2d>& border,
 // region lost at 100).
 constexpr int kStretchesForBothRatio = 20;
 
-std::vector<Line2> FitBorderStretches(std::vector<Eigen::Vector2d> border,
-                                      const ExactStageOptions& options) {
+struct Stretch {
+  Line2 line;
+  std::vector<Eigen::Vector2d> samples;  // those within half a pixel
+};
+
+std::vector<Stretch> FitBorderStretches(std::vector<Eigen::Vector2d> border,
+                                        const ExactStageOptions& options) {
   constexpr int kPairSamples = 24;
   constexpr double kInlierPx = 0.5;
-  std::vector<Line2> out;
+  std::vector<Stretch> out;
   const int min_samples = options.min_border_line_samples;
   if (min_samples == 0) return out;
   for (int round = 0; round < 4; ++round) {
@@ -278,10 +283,26 @@ std::vector<Line2> FitBorderStretches(std::vector<Eigen::Vector2d> border,
     fit_options.roof_support_px = 2 * kInlierPx;
     Line2 line;
     if (!FitBorderLine(inliers, fit_options, &line)) break;
-    out.push_back(line);
+    out.push_back({line, std::move(inliers)});
     border = std::move(rest);
   }
   return out;
+}
+
+// Whether line passes within 1.5 pixels of four in five of the samples (a
+// stretch's samples, within half a pixel of their own line: an existing
+// line that close bounds the face there already; exact inputs' jump lines
+// run there, and a second line beside them would only add slivers).
+bool LineFollows(const Line2& line,
+                 const std::vector<Eigen::Vector2d>& samples) {
+  const double a = CGAL::to_double(line.a()), b = CGAL::to_double(line.b()),
+               c = CGAL::to_double(line.c());
+  const double norm = std::hypot(a, b);
+  size_t near = 0;
+  for (const Eigen::Vector2d& p : samples) {
+    near += std::abs(a * p.x() + b * p.y() + c) <= 1.5 * norm;
+  }
+  return 5 * near >= 4 * samples.size();
 }
 
 void AddUnique(const std::vector<CandidateLine>& lines, int id,
@@ -457,11 +478,46 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
     const int larger = smaller == a->second ? b->second : a->second;
     const bool both = input.faces[larger].pixel_count <=
                       kStretchesForBothRatio * input.faces[smaller].pixel_count;
-    for (const Line2& stretch : FitBorderStretches(samples->second, options)) {
+    for (const Stretch& stretch :
+         FitBorderStretches(samples->second, options)) {
       const int id = static_cast<int>(out.lines.size());
-      out.lines.push_back({stretch, LineKind::kJump});
+      out.lines.push_back({stretch.line, LineKind::kJump});
       AddUnique(out.lines, id, &out.per_face[smaller]);
       if (both) AddUnique(out.lines, id, &out.per_face[larger]);
+    }
+  }
+  // A face's border with unlabelled pixels (no data, or pixels no region
+  // took) bounds it in the same way, where it has straight stretches.
+  std::map<int, std::vector<Eigen::Vector2d>> open_border;
+  const int w = input.width, h = input.height;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const int l = input.labels[v * w + u];
+      if (u + 1 < w) {
+        const int m = input.labels[v * w + u + 1];
+        if ((l == 0) != (m == 0)) open_border[l + m].emplace_back(u + 0.5, v);
+      }
+      if (v + 1 < h) {
+        const int m = input.labels[(v + 1) * w + u];
+        if ((l == 0) != (m == 0)) open_border[l + m].emplace_back(u, v + 0.5);
+      }
+    }
+  }
+  for (const auto& [label, samples] : open_border) {
+    const auto face = index_of_label.find(label);
+    if (face == index_of_label.end()) continue;
+    std::vector<int>& face_lines = out.per_face[face->second];
+    for (const Stretch& stretch : FitBorderStretches(samples, options)) {
+      // Where a line of the face runs along the stretch already (a jump
+      // line, exact for exact inputs), it bounds the face there.
+      bool followed = false;
+      for (int id : face_lines) {
+        followed = followed || LineFollows(out.lines[id].line, stretch.samples);
+      }
+      if (followed) continue;
+      const int id = static_cast<int>(out.lines.size());
+      out.lines.push_back({stretch.line, LineKind::kJump});
+      AddUnique(out.lines, id, &face_lines);
     }
   }
   DropFarLines(input, options, &out);
