@@ -224,16 +224,10 @@ bool FitBorderLine(const std::vector<Eigen::Vector2d>& border,
   return true;
 }
 
-// A border that is not straight as a whole (a face's outline around an
-// end, or along two sides) can still have a straight stretch that no jump
-// line covers (too short for Hough): the line through the most samples
-// within half a pixel, when it has at least min_border_line_samples of
-// them, refitted to them. Up to four such lines, each from the samples the
-// ones before leave (random scenes, corners found: 0.834 with none, 0.845
-// with two, 0.849 with four). Deterministic: candidate lines through pairs of
-// up to kPairSamples evenly spaced samples. See MakeCandidateLines (on 1,309
-// random scenes: 4 -> 20 -> 100, corners 0.8490, 0.8497, 0.8498, and an ABW
-// region lost at 100).
+// A larger face gets a border's stretches too unless it has this many
+// times the smaller's pixels (see MakeCandidateLines; on 1,309 random
+// scenes: 4 -> 20 -> 100, corners 0.8490, 0.8497, 0.8498, and an ABW region
+// lost at 100).
 constexpr int kStretchesForBothRatio = 20;
 
 struct Stretch {
@@ -241,9 +235,21 @@ struct Stretch {
   std::vector<Eigen::Vector2d> samples;  // those within half a pixel
 };
 
+// A border that is not straight as a whole (a face's outline around an
+// end, or along two sides) can still have a straight stretch that no jump
+// line covers (too short for Hough): the line through the most samples
+// within half a pixel, when it has at least min_border_line_samples of
+// them, refitted to them. Up to four such lines, each from the samples the
+// ones before leave (random scenes, corners found: 0.834 with none, 0.845
+// with two, 0.849 with four). Deterministic: candidate lines through pairs
+// of up to kPairSamples evenly spaced samples, ranked by their inliers
+// among kVoters evenly spaced ones (as good as all of them on the random
+// scenes, and this step 85 M -> 18 M
+// instructions on ABW image 1).
 std::vector<Stretch> FitBorderStretches(std::vector<Eigen::Vector2d> border,
                                         const ExactStageOptions& options) {
-  constexpr int kPairSamples = 24;
+  constexpr int kPairSamples = 16;
+  constexpr int kVoters = 128;
   constexpr double kInlierPx = 0.5;
   std::vector<Stretch> out;
   const int min_samples = options.min_border_line_samples;
@@ -252,6 +258,9 @@ std::vector<Stretch> FitBorderStretches(std::vector<Eigen::Vector2d> border,
     const int n = static_cast<int>(border.size());
     if (n < min_samples) break;
     const int step = std::max(1, n / kPairSamples);
+    // Candidates are ranked by their inliers among at most kVoters evenly
+    // spaced samples (a long border, around a large face, has thousands).
+    const int vote_step = std::max(1, n / kVoters);
     int best = 0;
     Eigen::Vector3d best_line = Eigen::Vector3d::Zero();
     for (int i = 0; i < n; i += step) {
@@ -262,8 +271,8 @@ std::vector<Stretch> FitBorderStretches(std::vector<Eigen::Vector2d> border,
             Eigen::Vector2d(-d.y(), d.x()).normalized();
         const double c = -normal.dot(border[i]);
         int inliers = 0;
-        for (const Eigen::Vector2d& p : border) {
-          inliers += std::abs(normal.dot(p) + c) <= kInlierPx;
+        for (int k = 0; k < n; k += vote_step) {
+          inliers += std::abs(normal.dot(border[k]) + c) <= kInlierPx;
         }
         if (inliers > best) {
           best = inliers;
@@ -271,7 +280,7 @@ std::vector<Stretch> FitBorderStretches(std::vector<Eigen::Vector2d> border,
         }
       }
     }
-    if (best < min_samples) break;
+    if (best * vote_step < min_samples) break;
     std::vector<Eigen::Vector2d> inliers, rest;
     for (const Eigen::Vector2d& p : border) {
       (std::abs(best_line.head<2>().dot(p) + best_line.z()) <= kInlierPx
