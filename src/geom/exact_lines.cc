@@ -244,8 +244,7 @@ struct Stretch {
 // with two, 0.849 with four). Deterministic: candidate lines through pairs
 // of up to kPairSamples evenly spaced samples, ranked by their inliers
 // among kVoters evenly spaced ones (as good as all of them on the random
-// scenes, and this step 85 M -> 18 M
-// instructions on ABW image 1).
+// scenes, and this step 85 M -> 18 M instructions on ABW image 1).
 std::vector<Stretch> FitBorderStretches(std::vector<Eigen::Vector2d> border,
                                         const ExactStageOptions& options) {
   constexpr int kPairSamples = 16;
