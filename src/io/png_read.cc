@@ -10,6 +10,7 @@
 
 #include "io/byte_reader.h"
 #include "io/decoders.h"
+#include "io/png_errors.h"
 #include "rangebrep/errors.h"
 
 namespace rangebrep::io_internal {
@@ -40,19 +41,6 @@ struct PngSource {
   const std::string* bytes;
   size_t offset;
 };
-
-struct PngErrorState {
-  std::jmp_buf jump;
-  std::string message;
-};
-
-void OnPngError(png_structp png, png_const_charp message) {
-  auto* state = static_cast<PngErrorState*>(png_get_error_ptr(png));
-  state->message = message;
-  std::longjmp(state->jump, 1);
-}
-
-void OnPngWarning(png_structp, png_const_charp) {}
 
 void ReadPngData(png_structp png, png_bytep out, png_size_t length) {
   auto* source = static_cast<PngSource*>(png_get_io_ptr(png));

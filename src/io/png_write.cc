@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "io/decoders.h"
+#include "io/png_errors.h"
 #include "rangebrep/errors.h"
 #include "rangebrep/io.h"
 
@@ -25,19 +26,14 @@ void CheckPixels(const char* function, int width, int height, size_t size,
   }
 }
 
+using io_internal::OnPngError;
+using io_internal::OnPngWarning;
+using io_internal::PngErrorState;
+
 struct PngSink {
-  std::jmp_buf jump;
-  std::string message;
+  PngErrorState errors;
   std::string encoded;
 };
-
-void OnPngError(png_structp png, png_const_charp message) {
-  auto* sink = static_cast<PngSink*>(png_get_error_ptr(png));
-  sink->message = message;
-  std::longjmp(sink->jump, 1);
-}
-
-void OnPngWarning(png_structp, png_const_charp) {}
 
 void WritePngData(png_structp png, png_bytep data, png_size_t length) {
   static_cast<PngSink*>(png_get_io_ptr(png))
@@ -51,13 +47,14 @@ void FlushPngData(png_structp) {}
 // destructor is made between setjmp and longjmp.
 std::string EncodePng(int width, int height, int bit_depth, int colour_type,
                       png_bytep* rows, PngSink* sink) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, sink,
-                                            OnPngError, OnPngWarning);
+  png_structp png = png_create_write_struct(
+      PNG_LIBPNG_VER_STRING, &sink->errors, OnPngError, OnPngWarning);
   if (png == nullptr) return "cannot start the PNG encoder";
   png_infop info = png_create_info_struct(png);
-  if (info == nullptr || setjmp(sink->jump)) {
+  if (info == nullptr || setjmp(sink->errors.jump)) {
     png_destroy_write_struct(&png, &info);
-    return sink->message.empty() ? "cannot encode" : sink->message;
+    return sink->errors.message.empty() ? "cannot encode"
+                                        : sink->errors.message;
   }
   png_set_write_fn(png, sink, WritePngData, FlushPngData);
   png_set_IHDR(png, info, width, height, bit_depth, colour_type,
