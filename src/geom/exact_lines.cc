@@ -495,7 +495,8 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
     }
   }
   // A face's border with unlabelled pixels (no data, or pixels no region
-  // took) bounds it in the same way, where it has straight stretches.
+  // took) bounds it in the same way, where it has straight stretches. (Of
+  // two neighbours one is unlabelled, so l + m is the other's label.)
   std::map<int, std::vector<Eigen::Vector2d>> open_border;
   const int w = input.width, h = input.height;
   for (int v = 0; v < h; ++v) {
