@@ -11,6 +11,7 @@
 
 namespace rangebrep {
 
+using segment_internal::MomentSums;
 using segment_internal::PointMoments;
 
 void RefitRegionPlanes(const PointGrid& grid, double sigmas, double noise_sigma,
@@ -19,35 +20,50 @@ void RefitRegionPlanes(const PointGrid& grid, double sigmas, double noise_sigma,
     throw std::invalid_argument("RefitRegionPlanes: sigmas must be > 0");
   }
   std::vector<Region>& regions = segmentation->regions;
-  std::vector<PointMoments> moments;
+  // MomentSums: bitwise the moments PointMoments::Add would give, for less
+  // work per point; a run of one label's pixels is summed in registers.
+  std::vector<MomentSums> sums(regions.size());
   std::vector<double> limits;
-  for (const Region& region : regions) {
-    moments.emplace_back(region.centroid_cam);
+  for (size_t k = 0; k < regions.size(); ++k) {
+    sums[k].origin = regions[k].centroid_cam;
     // As the regions' own robust refit: the rms, but not below a tenth of
     // the noise (exact synthetic planes have an rms of 0).
-    limits.push_back(sigmas * std::max(region.rms_residual, 0.1 * noise_sigma));
+    limits.push_back(sigmas *
+                     std::max(regions[k].rms_residual, 0.1 * noise_sigma));
   }
   const std::vector<int>& labels = segmentation->labels;
+  int current = 0;
+  MomentSums run;
+  Plane plane_of_run;
+  double limit_of_run = 0.0;
   for (size_t i = 0; i < labels.size(); ++i) {
     const int l = labels[i];
     if (l <= 0 || !grid.valid[i]) continue;
-    const Region& region = regions[l - 1];
+    if (l != current) {
+      if (current != 0) sums[current - 1] = run;
+      current = l;
+      run = sums[l - 1];
+      plane_of_run = regions[l - 1].plane;
+      limit_of_run = limits[l - 1];
+    }
     const Eigen::Vector3d& point = grid.point_cam[i];
-    if (std::abs(region.plane.SignedDistance(point)) > limits[l - 1]) continue;
-    moments[l - 1].Add(point);
+    if (std::abs(plane_of_run.SignedDistance(point)) > limit_of_run) continue;
+    run.Add(point);
   }
+  if (current != 0) sums[current - 1] = run;
   for (size_t k = 0; k < regions.size(); ++k) {
     Plane plane;
     double rms = 0.0;
+    const PointMoments moments = sums[k].Moments();
     // Keeps the old plane where the new points fix none.
-    if (moments[k].count() < 3 || !moments[k].Fit(grid.camera, &plane, &rms)) {
+    if (moments.count() < 3 || !moments.Fit(grid.camera, &plane, &rms)) {
       continue;
     }
     Region& region = regions[k];
     region.plane = plane;
     region.rms_residual = rms;
-    region.fit_count = moments[k].count();
-    region.centroid_cam = moments[k].Centroid();
+    region.fit_count = moments.count();
+    region.centroid_cam = moments.Centroid();
   }
 }
 
