@@ -124,7 +124,7 @@ TEST(ReconstructionScenes, BundledScenes) {
   });
   EXPECT_GE(scenes, 14);
   EXPECT_GE(totals.big_correct, totals.big_faces - 2);
-  // 155 of 162 today; issue 4 asks for 0.95.
+  // 157 of 162 today (0.969); issue 4 asks for 0.95.
   ExpectTotals(totals, 0.94);
 }
 

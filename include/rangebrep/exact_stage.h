@@ -66,8 +66,11 @@ struct ExactStageOptions {
   double min_roof_support = 0.3;
   // Adjacent regions with no roof line along their border get the line
   // fitted to it when it has at least this many samples, all within
-  // roof_support_px of the line (0 = never).
-  int min_border_line_samples = 10;
+  // roof_support_px of the line, and a border's straight stretches count
+  // from this many samples within half a pixel (0 = neither). Random
+  // scenes, corners found: 14 samples 0.861, 10 0.871, 5 0.881; at 4 an ABW
+  // region was lost.
+  int min_border_line_samples = 5;
   // A candidate line farther than this from every border pixel of a face,
   // not crossing it, is left out of that face's arrangement (0 = keep all).
   double line_reach_px = 8.0;

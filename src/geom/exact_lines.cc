@@ -230,6 +230,11 @@ bool FitBorderLine(const std::vector<Eigen::Vector2d>& border,
 // lost at 100).
 constexpr int kStretchesForBothRatio = 20;
 
+// A border that a straight line fits within roof_support_px but not within
+// this may be two stretches meeting at a corner (random scenes, corners
+// found 0.8707 -> 0.8712).
+constexpr double kBentBorderPx = 1.5;
+
 struct Stretch {
   Line2 line;
   std::vector<Eigen::Vector2d> samples;  // those within half a pixel
@@ -311,6 +316,19 @@ bool LineFollows(const Line2& line,
     near += std::abs(a * p.x() + b * p.y() + c) <= 1.5 * norm;
   }
   return 5 * near >= 4 * samples.size();
+}
+
+// Whether every sample lies within max_px of line.
+bool LineFollowsWithin(const Line2& line,
+                       const std::vector<Eigen::Vector2d>& samples,
+                       double max_px) {
+  const double a = CGAL::to_double(line.a()), b = CGAL::to_double(line.b()),
+               c = CGAL::to_double(line.c());
+  const double norm = std::hypot(a, b);
+  for (const Eigen::Vector2d& p : samples) {
+    if (std::abs(a * p.x() + b * p.y() + c) > max_px * norm) return false;
+  }
+  return true;
 }
 
 void AddUnique(const std::vector<CandidateLine>& lines, int id,
@@ -458,27 +476,21 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
     if (a == index_of_label.end() || b == index_of_label.end()) continue;
     const auto samples = border.find({adjacency.label_a, adjacency.label_b});
     if (samples == border.end()) continue;
-    bool separated = false;
+    // Roof lines of either face that the border runs along.
+    std::vector<int> separating;
     for (int face : {a->second, b->second}) {
       for (int id : out.per_face[face]) {
-        separated = separated || (out.lines[id].kind == LineKind::kRoof &&
-                                  BorderFollows(out.lines[id].line,
-                                                samples->second, options));
+        if (out.lines[id].kind == LineKind::kRoof &&
+            BorderFollows(out.lines[id].line, samples->second, options)) {
+          separating.push_back(id);
+        }
       }
     }
-    if (separated) continue;
-    Line2 line;
-    if (FitBorderLine(samples->second, options, &line)) {
-      const int id = static_cast<int>(out.lines.size());
-      out.lines.push_back({line, LineKind::kJump});
-      AddUnique(out.lines, id, &out.per_face[a->second]);
-      AddUnique(out.lines, id, &out.per_face[b->second]);
-      continue;
-    }
-    // A border straight only in stretches bounds the smaller face there,
-    // and the larger one too unless it has kStretchesForBothRatio times the
-    // pixels (the background around an object, which a line crossing it
-    // would cut, losing the cells along it).
+    // A border's straight stretches bound the smaller face there, and the
+    // larger one too unless it has kStretchesForBothRatio times the pixels
+    // (the background around an object, which a line crossing it would
+    // cut, losing the cells along it). Where asked, a stretch that a line
+    // of the smaller face runs along already adds nothing.
     const int smaller =
         input.faces[a->second].pixel_count <= input.faces[b->second].pixel_count
             ? a->second
@@ -486,13 +498,55 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
     const int larger = smaller == a->second ? b->second : a->second;
     const bool both = input.faces[larger].pixel_count <=
                       kStretchesForBothRatio * input.faces[smaller].pixel_count;
-    for (const Stretch& stretch :
-         FitBorderStretches(samples->second, options)) {
-      const int id = static_cast<int>(out.lines.size());
-      out.lines.push_back({stretch.line, LineKind::kJump});
-      AddUnique(out.lines, id, &out.per_face[smaller]);
-      if (both) AddUnique(out.lines, id, &out.per_face[larger]);
+    auto add_stretches =
+        [&](const std::vector<Eigen::Vector2d>& stretch_samples,
+            bool unless_followed) {
+          for (const Stretch& stretch :
+               FitBorderStretches(stretch_samples, options)) {
+            bool followed = false;
+            for (int id : out.per_face[smaller]) {
+              followed = followed ||
+                         (unless_followed &&
+                          LineFollows(out.lines[id].line, stretch.samples));
+            }
+            if (followed) continue;
+            const int id = static_cast<int>(out.lines.size());
+            out.lines.push_back({stretch.line, LineKind::kJump});
+            AddUnique(out.lines, id, &out.per_face[smaller]);
+            if (both) AddUnique(out.lines, id, &out.per_face[larger]);
+          }
+        };
+    if (!separating.empty()) {
+      // Part roof, part jump (a box side on the floor, whose outline then
+      // passes in front of the floor): the samples away from the roof
+      // lines may hold a jump stretch that Hough found too short (random
+      // scenes, corners found 0.8667 -> 0.8707).
+      std::vector<Eigen::Vector2d> rest;
+      for (const Eigen::Vector2d& p : samples->second) {
+        bool near = false;
+        for (int id : separating) {
+          near = near || LineFollowsWithin(out.lines[id].line, {p},
+                                           options.roof_support_px);
+        }
+        if (!near) rest.push_back(p);
+      }
+      add_stretches(rest, true);
+      continue;
     }
+    Line2 line;
+    if (FitBorderLine(samples->second, options, &line)) {
+      const int id = static_cast<int>(out.lines.size());
+      out.lines.push_back({line, LineKind::kJump});
+      AddUnique(out.lines, id, &out.per_face[a->second]);
+      AddUnique(out.lines, id, &out.per_face[b->second]);
+      // Straight within roof_support_px, but bent: an outline that turns a
+      // little at a corner of the smaller face.
+      if (!LineFollowsWithin(line, samples->second, kBentBorderPx)) {
+        add_stretches(samples->second, true);
+      }
+      continue;
+    }
+    add_stretches(samples->second, false);
   }
   // A face's border with unlabelled pixels (no data, or pixels no region
   // took) bounds it in the same way, where it has straight stretches. (Of
