@@ -125,13 +125,15 @@ void RefitRegionPlanes(const PointGrid& grid, double sigmas, double noise_sigma,
 // normals split in two means, then its pixels by distance to the two parts'
 // planes; the split stands when both parts are single 4-connected pieces of at
 // least min_part_pixels, their planes meet at min_angle_deg or more, and their
-// summed squared residuals are at most 1 - min_rss_drop of one plane's.
+// summed squared residuals are at most 1 - min_rss_drop of one plane's
+// (0.25: an ABW region of one warped plane split to 0.75 of its residual,
+// true creases on ABW and random scenes to 0.3 or less).
 struct CreaseSplitOptions {
   bool enabled = true;
   int min_part_pixels = 100;
   double min_excess = 1.1;
   double min_angle_deg = 2.0;
-  double min_rss_drop = 0.18;
+  double min_rss_drop = 0.25;
   void Check() const;  // throws std::invalid_argument
 };
 

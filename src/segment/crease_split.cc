@@ -5,7 +5,9 @@
 // refined by distance) leave clearly less residual. Each such region is
 // split in two when both parts are connected, large enough, and their
 // planes meet at an angle.
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -99,34 +101,21 @@ void KeepLargestComponent(int width, int height, const std::vector<int>& pixels,
   }
 }
 
-// Two parts of the listed pixels, two planes: from the two means of their
-// normals (seeded by the normal farthest from the plane's and the one
-// farthest from that), refined by distance to the parts' planes, each part
-// its largest piece. False if a part has no plane.
-bool SplitListed(const PointGrid& grid, const NormalMap& normals,
-                 const std::vector<int>& pixels, const std::vector<int>& listed,
-                 int stride, const Plane& plane, std::vector<int>* scratch,
-                 std::vector<uint8_t>* in_part, PartFit* fits) {
+// Two parts of the listed pixels, two planes, from two first means of
+// their normals (seed): the two means of the normals (spherical k-means),
+// refined by distance to the parts' planes, each part its largest piece.
+// False if a part has no plane.
+bool SplitFromSeeds(const PointGrid& grid, const NormalMap& normals,
+                    const std::vector<int>& pixels,
+                    const std::vector<int>& listed,
+                    const std::vector<int>& with_normal, int stride,
+                    const std::array<Eigen::Vector3f, 2>& seeds,
+                    std::vector<int>* scratch, std::vector<uint8_t>* in_part,
+                    PartFit* fits) {
   auto normal = [&](int k) -> Eigen::Vector3f {
     return normals.normal_cam[pixels[k]];
   };
-  std::vector<int> with_normal;
-  for (int k : listed) {
-    if (normals.has_normal[pixels[k]]) with_normal.push_back(k);
-  }
-  if (with_normal.empty()) return false;
-  const Eigen::Vector3f plane_normal = plane.normal_cam.cast<float>();
-  int far = with_normal[0];
-  for (int k : with_normal) {
-    if (std::abs(normal(k).dot(plane_normal)) <
-        std::abs(normal(far).dot(plane_normal))) {
-      far = k;
-    }
-  }
-  Eigen::Vector3f mean[2] = {normal(far), normal(far)};
-  for (int k : with_normal) {
-    if (normal(k).dot(mean[0]) < mean[1].dot(mean[0])) mean[1] = normal(k);
-  }
+  Eigen::Vector3f mean[2] = {seeds[0], seeds[1]};
   for (int k : listed) (*in_part)[k] = 0;
   for (int iteration = 0; iteration < 4; ++iteration) {
     Eigen::Vector3f sum[2] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
@@ -162,6 +151,48 @@ bool SplitListed(const PointGrid& grid, const NormalMap& normals,
   return fits[0].ok && fits[1].ok;
 }
 
+// The split of the listed pixels seeded by the two sides of the normals'
+// principal axis about their mean. (Seeding by the normal farthest from
+// the plane's and the one farthest from that can start a part on a few
+// stray normals along an edge and leave it there: random scenes, large
+// faces found 0.8623 -> 0.8640, a 21-degree crease now split. Trying both
+// and keeping the better split gained 3 more faces of 9,559 for 10% more
+// instructions on ABW image 1.)
+bool SplitListed(const PointGrid& grid, const NormalMap& normals,
+                 const std::vector<int>& pixels, const std::vector<int>& listed,
+                 int stride, std::vector<int>* scratch,
+                 std::vector<uint8_t>* in_part, PartFit* fits) {
+  std::vector<int> with_normal;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int k : listed) {
+    if (!normals.has_normal[pixels[k]]) continue;
+    with_normal.push_back(k);
+    mean += normals.normal_cam[pixels[k]].cast<double>();
+  }
+  if (with_normal.empty()) return false;
+  mean /= static_cast<double>(with_normal.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (int k : with_normal) {
+    const Eigen::Vector3d d =
+        normals.normal_cam[pixels[k]].cast<double>() - mean;
+    scatter += d * d.transpose();
+  }
+  const Eigen::Vector3d axis =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter)
+          .eigenvectors()
+          .col(2);
+  Eigen::Vector3d side[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  for (int k : with_normal) {
+    const Eigen::Vector3d n = normals.normal_cam[pixels[k]].cast<double>();
+    side[(n - mean).dot(axis) > 0] += n;
+  }
+  if (side[0].squaredNorm() == 0 || side[1].squaredNorm() == 0) return false;
+  return SplitFromSeeds(
+      grid, normals, pixels, listed, with_normal, stride,
+      {side[0].normalized().cast<float>(), side[1].normalized().cast<float>()},
+      scratch, in_part, fits);
+}
+
 // The first look at a region takes every kStride-th pixel of every
 // kStride-th row.
 constexpr int kStride = 2;
@@ -187,11 +218,9 @@ bool FindSplit(const PointGrid& grid, const NormalMap& normals,
   // One plane's residual, against the noise along its normal (a range
   // sensor's errors lie along the ray): a region that one plane fits to
   // the noise has no crease to find. (Starts in_part afresh, all 0.)
-  auto one_plane = [&](const std::vector<int>& listed, Plane* plane,
-                       double* rss) {
+  auto one_plane = [&](const std::vector<int>& listed, double* rss) {
     in_part->assign(pixels.size(), 0);
     const PartFit fit = FitPart(grid, pixels, listed, *in_part, 0);
-    *plane = fit.plane;
     *rss = fit.rss;
     if (!fit.ok) return false;
     const Eigen::Vector3d ray = grid.camera.IsPinhole()
@@ -210,11 +239,10 @@ bool FindSplit(const PointGrid& grid, const NormalMap& normals,
     return angle_deg >= options.min_angle_deg &&
            fits[0].rss + fits[1].rss <= (1.0 - options.min_rss_drop) * rss_one;
   };
-  Plane plane;
   double rss_one = 0.0;
-  if (!one_plane(lattice, &plane, &rss_one) ||
-      !SplitListed(grid, normals, pixels, lattice, kStride, plane, scratch,
-                   in_part, fits) ||
+  if (!one_plane(lattice, &rss_one) ||
+      !SplitListed(grid, normals, pixels, lattice, kStride, scratch, in_part,
+                   fits) ||
       kStride * kStride * std::min(fits[0].count, fits[1].count) <
           options.min_part_pixels ||
       !passes(rss_one)) {
@@ -222,8 +250,8 @@ bool FindSplit(const PointGrid& grid, const NormalMap& normals,
   }
   std::vector<int> everyone(pixels.size());
   for (size_t k = 0; k < pixels.size(); ++k) everyone[k] = static_cast<int>(k);
-  if (!one_plane(everyone, &plane, &rss_one) ||
-      !SplitListed(grid, normals, pixels, everyone, 1, plane, scratch, in_part,
+  if (!one_plane(everyone, &rss_one) ||
+      !SplitListed(grid, normals, pixels, everyone, 1, scratch, in_part,
                    fits) ||
       std::min(fits[0].count, fits[1].count) < options.min_part_pixels) {
     return false;
