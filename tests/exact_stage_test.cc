@@ -501,7 +501,7 @@ ExactStageInput TriangleOn(int surround) {
   return in;
 }
 
-// The triangle's pixels its B-rep face covers, and the others it covers.
+// Face 2's pixels its B-rep face covers, and the others it covers.
 std::pair<int, int> TriangleSeen(const ExactStageInput& in,
                                  const ExactStageOptions& options) {
   const ExactStageResult result = BuildBRep(in, options);
@@ -532,6 +532,45 @@ TEST(ExactStage, FaceWithoutJumpLinesIsBoundedByItsBorderStretches) {
         << surround << ": " << own_without << " own, " << other_without
         << " other";
   }
+}
+
+// A wall (face 2, Z = 150) standing on a floor (face 1, Y + Z = 170.5,
+// which it meets at v = 50), a trapezoid in the image whose slanted sides
+// and top pass in front of the floor, with no jump lines: part of their
+// border follows the roof line, the rest is a jump. The rest's stretches
+// bound the wall, so its B-rep face is the trapezoid, not its pixel box.
+TEST(ExactStage, BorderPartRoofPartJumpGetsItsJumpStretches) {
+  const int w = 100, h = 60;
+  ExactStageInput in;
+  in.camera = OrthoCamera(w, h);
+  in.width = w;
+  in.height = h;
+  in.labels.assign(w * h, 1);
+  for (int v = 30; v < 50; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const double inset = 10.0 + 0.75 * (50 - v);
+      if (u >= inset && u <= w - 1 - inset) in.labels[v * w + u] = 2;
+    }
+  }
+  ExactStageInput::Face floor, wall;
+  floor.label = 1;
+  floor.normal_cam = Eigen::Vector3d(0, 1, 1);
+  floor.d = -170.5;
+  wall.label = 2;
+  wall.d = -150.0;
+  for (int l : in.labels) {
+    floor.pixel_count += l == 1;
+    wall.pixel_count += l == 2;
+  }
+  in.faces = {floor, wall};
+  RegionAdjacency adjacency;
+  adjacency.label_a = 1;
+  adjacency.label_b = 2;
+  adjacency.kind = BorderKind::kBoth;
+  in.adjacency = {adjacency};
+  const auto [own, other] = TriangleSeen(in, ExactStageOptions());
+  EXPECT_GE(own, wall.pixel_count * 95 / 100);
+  EXPECT_LE(other, wall.pixel_count * 3 / 100);
 }
 
 }  // namespace

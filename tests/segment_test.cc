@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -309,6 +310,60 @@ TEST(SplitCreasedRegions, SplitsAShallowCreaseAndNotNoise) {
   CreaseSplitOptions bad;
   bad.min_rss_drop = 2;
   EXPECT_THROW(bad.Check(), std::invalid_argument);
+}
+
+// Two faces 20 degrees apart in one region, with a few stray normals (as
+// along an edge) turned 60 degrees the other way: the split is seeded from
+// the normals' principal axis, not from the farthest normal (which seeded
+// a part with the strays alone and left the region whole).
+TEST(SplitCreasedRegions, StrayNormalsDoNotSeedAPart) {
+  const double slope_a = 0.2;
+  const double slope_b = std::tan(std::atan(slope_a) + 20.0 * M_PI / 180.0);
+  std::mt19937 random(11);
+  std::normal_distribution<double> noise(0.0, 0.15);
+  const PointGrid g = Grid(Ortho(80, 60), [&](int u, int) {
+    const double z = u >= 40 ? 100.0 + 40 * slope_a + (u - 40) * slope_b
+                             : 100.0 + u * slope_a;
+    return z + noise(random);
+  });
+  NormalOptions normal_options;
+  normal_options.window = 7;
+  NormalMap normals = EstimateNormals(g, DetectJumpEdges(g), normal_options);
+  const Eigen::Vector3f face_a = Eigen::Vector3f(slope_a, 0, -1).normalized();
+  const Eigen::Vector3f stray =
+      Eigen::AngleAxisf(60.0f * static_cast<float>(M_PI) / 180.0f,
+                        Eigen::Vector3f::UnitX()) *
+      face_a;
+  for (int v = 28; v < 30; ++v) {
+    for (int u = 10; u < 15; ++u) {
+      normals.normal_cam[g.Index(u, v)] = stray;
+      normals.has_normal[g.Index(u, v)] = 1;
+    }
+  }
+  Segmentation seg;
+  seg.width = g.width;
+  seg.height = g.height;
+  seg.labels.assign(g.width * g.height, 1);
+  Region region;
+  region.label = 1;
+  region.pixel_count = g.width * g.height;
+  region.centroid_cam = g.point_cam[g.Index(40, 30)];
+  region.plane.normal_cam = Eigen::Vector3d(-0.3, 0, 1).normalized();
+  region.plane.d = -region.plane.normal_cam.dot(region.centroid_cam);
+  seg.regions = {region};
+  ASSERT_EQ(SplitCreasedRegions(g, normals, 0.15, CreaseSplitOptions(), &seg),
+            1);
+  ASSERT_EQ(seg.regions.size(), 2u);
+  int wrong = 0;
+  for (int v = 0; v < g.height; ++v) {
+    for (int u = 0; u < g.width; ++u) {
+      wrong += seg.labels[g.Index(u, v)] != (u < 40 ? 1 : 2);
+    }
+  }
+  EXPECT_LT(wrong, g.height * 2) << wrong;
+  EXPECT_LT(AngleDeg(seg.regions[1].plane.normal_cam,
+                     Eigen::Vector3d(slope_b, 0, -1).normalized()),
+            0.5);
 }
 
 // Two faces a few degrees apart, their border a straight line: the smaller
