@@ -127,7 +127,8 @@ void RefitRegionPlanes(const PointGrid& grid, double sigmas, double noise_sigma,
 // least min_part_pixels, their planes meet at min_angle_deg or more, and their
 // summed squared residuals are at most 1 - min_rss_drop of one plane's
 // (0.25: an ABW region of one warped plane split to 0.75 of its residual,
-// true creases on ABW and random scenes to 0.3 or less).
+// most true creases on ABW and random scenes to 0.3 or less; hull12's
+// 5.5-degree strip, a tenth of its region, to 0.80, so it stays joined).
 struct CreaseSplitOptions {
   bool enabled = true;
   int min_part_pixels = 100;
