@@ -345,16 +345,44 @@ void AddUnique(const std::vector<CandidateLine>& lines, int id,
 
 namespace {
 
+// The convex hull of integer points sorted by (y, x), counter-clockwise,
+// by Andrew's monotone chain (exact: integer cross products).
+std::vector<Eigen::Vector2i> ConvexHull(const std::vector<Eigen::Vector2i>& p) {
+  if (p.size() < 3) return p;
+  auto cross = [](const Eigen::Vector2i& o, const Eigen::Vector2i& a,
+                  const Eigen::Vector2i& b) {
+    return static_cast<int64_t>(a.x() - o.x()) * (b.y() - o.y()) -
+           static_cast<int64_t>(a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2i> hull(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {  // one chain
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
+    hull[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, lower = k + 1; i-- > 0;) {  // the other
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
+    hull[k++] = p[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
 // A line that passes farther than options.line_reach_px from every border
 // pixel of a face, without crossing it, can only split cells outside the
 // face: it is dropped from that face's arrangement (fewer lines, a smaller
-// sweep).
+// sweep). The signed distances' extremes over the border pixels are those
+// over their convex hull: the line is kept where the least is at most the
+// reach and the greatest at least minus the reach.
 void DropFarLines(const ExactStageInput& input,
                   const ExactStageOptions& options, CandidateLines* lines) {
   if (options.line_reach_px <= 0) return;
   const int w = input.width, h = input.height;
-  std::map<int, std::vector<Eigen::Vector2d>> border;  // label -> pixels
+  const std::map<int, int> face_of_label = FaceIndexOfLabel(input);
+  std::vector<std::vector<Eigen::Vector2i>> border(input.faces.size());
   for (int v = 0; v < h; ++v) {
+    int last_label = 0;
+    std::vector<Eigen::Vector2i>* pixels = nullptr;
     for (int u = 0; u < w; ++u) {
       const int l = input.labels[v * w + u];
       if (l <= 0) continue;
@@ -363,31 +391,34 @@ void DropFarLines(const ExactStageInput& input,
                         input.labels[v * w + u + 1] != l ||
                         input.labels[(v - 1) * w + u] != l ||
                         input.labels[(v + 1) * w + u] != l;
-      if (edge) border[l].emplace_back(u, v);
+      if (!edge) continue;
+      if (l != last_label) {
+        last_label = l;
+        const auto face = face_of_label.find(l);
+        pixels = face == face_of_label.end() ? nullptr : &border[face->second];
+      }
+      if (pixels != nullptr) pixels->emplace_back(u, v);
     }
   }
   for (size_t f = 0; f < input.faces.size(); ++f) {
-    const std::vector<Eigen::Vector2d>& pixels = border[input.faces[f].label];
+    const std::vector<Eigen::Vector2i> hull = ConvexHull(border[f]);
     std::vector<int> kept;
     for (int id : lines->per_face[f]) {
       const Line2& line = lines->lines[id].line;
       bool keep = lines->lines[id].kind == LineKind::kBorder;
-      if (!keep) {
+      if (!keep && !hull.empty()) {
         const double a = CGAL::to_double(line.a()),
                      b = CGAL::to_double(line.b()),
                      c = CGAL::to_double(line.c());
         const double norm = std::hypot(a, b);
-        bool below = false, above = false;
-        for (const Eigen::Vector2d& p : pixels) {
+        double least = HUGE_VAL, greatest = -HUGE_VAL;
+        for (const Eigen::Vector2i& p : hull) {
           const double d = (a * p.x() + b * p.y() + c) / norm;
-          if (std::abs(d) <= options.line_reach_px || (d < 0 && above) ||
-              (d > 0 && below)) {
-            keep = true;
-            break;
-          }
-          below |= d < 0;
-          above |= d > 0;
+          least = std::min(least, d);
+          greatest = std::max(greatest, d);
         }
+        keep = least <= options.line_reach_px &&
+               greatest >= -options.line_reach_px;
       }
       if (keep) kept.push_back(id);
     }
