@@ -65,8 +65,8 @@ struct ExactStageOptions {
   double roof_support_px = 3.0;
   double min_roof_support = 0.3;
   // Adjacent regions with no roof line along their border get the line
-  // fitted to it when it has at least this many samples, all within
-  // roof_support_px of the line, and a border's straight stretches count
+  // fitted to it when it has at least this many samples, all within 1.5
+  // pixels of the line, and a border's straight stretches count
   // from this many samples within half a pixel (0 = neither). Random
   // scenes, corners found: 14 samples 0.861, 10 0.871, 5 0.881; at 4 an ABW
   // region was lost.

@@ -198,9 +198,10 @@ int SideOfFaceA(const ExactStageInput& input, const Line2& line,
 }
 
 // The total-least-squares line of a region border's samples, if it is
-// straight: enough samples, all within roof_support_px of the line.
+// straight: enough samples, all within max_px of the line.
 bool FitBorderLine(const std::vector<Eigen::Vector2d>& border,
-                   const ExactStageOptions& options, Line2* line) {
+                   const ExactStageOptions& options, double max_px,
+                   Line2* line) {
   if (options.min_border_line_samples == 0 ||
       static_cast<int>(border.size()) < options.min_border_line_samples) {
     return false;
@@ -218,7 +219,7 @@ bool FitBorderLine(const std::vector<Eigen::Vector2d>& border,
   const Eigen::Vector2d normal(-std::sin(angle), std::cos(angle));
   const double c = -normal.dot(mean);
   for (const Eigen::Vector2d& p : border) {
-    if (std::abs(normal.dot(p) + c) > options.roof_support_px) return false;
+    if (std::abs(normal.dot(p) + c) > max_px) return false;
   }
   *line = Line2(FT(normal.x()), FT(normal.y()), FT(c));
   return true;
@@ -230,10 +231,11 @@ bool FitBorderLine(const std::vector<Eigen::Vector2d>& border,
 // lost at 100).
 constexpr int kStretchesForBothRatio = 20;
 
-// A border that a straight line fits within roof_support_px but not within
-// this may be two stretches meeting at a corner (random scenes, corners
-// found 0.8707 -> 0.8712).
-constexpr double kBentBorderPx = 1.5;
+// A face-face border is one line when a line fits all its samples within
+// this, else its straight stretches (random scenes, corners found: 3 px
+// 0.8816, 1.5 px 0.8827; at 1.5 px a border only bent at a corner of the
+// smaller face gets that corner).
+constexpr double kStraightBorderPx = 1.5;
 
 struct Stretch {
   Line2 line;
@@ -292,10 +294,8 @@ std::vector<Stretch> FitBorderStretches(std::vector<Eigen::Vector2d> border,
            : rest)
           .push_back(p);
     }
-    ExactStageOptions fit_options = options;
-    fit_options.roof_support_px = 2 * kInlierPx;
     Line2 line;
-    if (!FitBorderLine(inliers, fit_options, &line)) break;
+    if (!FitBorderLine(inliers, options, 2 * kInlierPx, &line)) break;
     out.push_back({line, std::move(inliers)});
     border = std::move(rest);
   }
@@ -565,16 +565,11 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
       continue;
     }
     Line2 line;
-    if (FitBorderLine(samples->second, options, &line)) {
+    if (FitBorderLine(samples->second, options, kStraightBorderPx, &line)) {
       const int id = static_cast<int>(out.lines.size());
       out.lines.push_back({line, LineKind::kJump});
       AddUnique(out.lines, id, &out.per_face[a->second]);
       AddUnique(out.lines, id, &out.per_face[b->second]);
-      // Straight within roof_support_px, but bent: an outline that turns a
-      // little at a corner of the smaller face.
-      if (!LineFollowsWithin(line, samples->second, kBentBorderPx)) {
-        add_stretches(samples->second, true);
-      }
       continue;
     }
     add_stretches(samples->second, false);
