@@ -174,7 +174,7 @@ TEST(ReconstructionScenes, HardScenesGiveValidMeshes) {
 
 // The B-rep's faces rendered back into the ten ABW images of ../shared,
 // scored as SegComp scores a segmentation (tolerance 0.8): issue 4 asks for
-// 0.88 of the true regions (171 of 192 today).
+// 0.88 of the true regions (172 of 192 today).
 TEST(ReconstructionScenes, AbwImages) {
   RANGEBREP_REQUIRE_SHARED(abw, "abw");
   int correct = 0, truth = 0, images = 0;
