@@ -366,6 +366,22 @@ TEST(ExactStage, OccludedFacesEndAtTheOccludersOutline) {
   }
 }
 
+// Faces one and two of in, their pixel counts from its labels, adjacent
+// across a border of the given kind.
+void SetTwoAdjacentFaces(ExactStageInput::Face one, ExactStageInput::Face two,
+                         BorderKind kind, ExactStageInput* in) {
+  for (int l : in->labels) {
+    one.pixel_count += l == one.label;
+    two.pixel_count += l == two.label;
+  }
+  in->faces = {one, two};
+  RegionAdjacency adjacency;
+  adjacency.label_a = std::min(one.label, two.label);
+  adjacency.label_b = std::max(one.label, two.label);
+  adjacency.kind = kind;
+  in->adjacency = {adjacency};
+}
+
 // A strip three pixels wide (face 2, z = 200) from column first_u on,
 // behind a nearer face 1 (z = 100) below it; their border is v = 20 + 0.2 u
 // (pixel centres on it are face 1's). The strip's far edge, against no
@@ -390,17 +406,8 @@ ExactStageInput StripBehindANearerFace(int first_u) {
   near_face.d = -100.0;
   far_face.label = 2;
   far_face.d = -200.0;
-  for (int l : in.labels) {
-    near_face.pixel_count += l == 1;
-    far_face.pixel_count += l == 2;
-  }
-  in.faces = {near_face, far_face};
-  RegionAdjacency adjacency;
-  adjacency.label_a = 1;
-  adjacency.label_b = 2;
-  adjacency.kind = BorderKind::kJump;
-  adjacency.border_pixels = w - first_u;
-  in.adjacency = {adjacency};
+  SetTwoAdjacentFaces(near_face, far_face, BorderKind::kJump, &in);
+  in.adjacency[0].border_pixels = w - first_u;
   ExactStageInput::Line far_edge;
   far_edge.line_uv = {0.2, -1.0, 16.5};
   far_edge.face_label = 2;
@@ -558,19 +565,11 @@ TEST(ExactStage, BorderPartRoofPartJumpGetsItsJumpStretches) {
   floor.d = -170.5;
   wall.label = 2;
   wall.d = -150.0;
-  for (int l : in.labels) {
-    floor.pixel_count += l == 1;
-    wall.pixel_count += l == 2;
-  }
-  in.faces = {floor, wall};
-  RegionAdjacency adjacency;
-  adjacency.label_a = 1;
-  adjacency.label_b = 2;
-  adjacency.kind = BorderKind::kBoth;
-  in.adjacency = {adjacency};
+  SetTwoAdjacentFaces(floor, wall, BorderKind::kBoth, &in);
+  const int pixels = in.faces[1].pixel_count;
   const auto [own, other] = TriangleSeen(in, ExactStageOptions());
-  EXPECT_GE(own, wall.pixel_count * 95 / 100);
-  EXPECT_LE(other, wall.pixel_count * 3 / 100);
+  EXPECT_GE(own, pixels * 95 / 100);
+  EXPECT_LE(other, pixels * 3 / 100);
 }
 
 }  // namespace

@@ -243,6 +243,34 @@ TEST(RefitRegionPlanes, FitsTheWholeRegionAndLeavesOutFarPoints) {
   EXPECT_THROW(RefitRegionPlanes(g, 0.0, 0.01, &seg), std::invalid_argument);
 }
 
+// One region over the whole grid, with the given plane normal through the
+// point at (40, 30).
+Segmentation OneRegion(const PointGrid& g, const Eigen::Vector3d& normal) {
+  Segmentation seg;
+  seg.width = g.width;
+  seg.height = g.height;
+  seg.labels.assign(g.width * g.height, 1);
+  Region region;
+  region.label = 1;
+  region.pixel_count = g.width * g.height;
+  region.centroid_cam = g.point_cam[g.Index(40, 30)];
+  region.plane.normal_cam = normal.normalized();
+  region.plane.d = -region.plane.normal_cam.dot(region.centroid_cam);
+  seg.regions = {region};
+  return seg;
+}
+
+// The pixels not labelled 1 left of column split_u and 2 from it on.
+int OffTheirSide(const Segmentation& seg, const PointGrid& g, int split_u) {
+  int wrong = 0;
+  for (int v = 0; v < g.height; ++v) {
+    for (int u = 0; u < g.width; ++u) {
+      wrong += seg.labels[g.Index(u, v)] != (u < split_u ? 1 : 2);
+    }
+  }
+  return wrong;
+}
+
 // A region over two faces 6 degrees apart (a crease no roof edge finds
 // under noise): split in two along the crease, each part with its face's
 // plane. One noisy plane alone stays whole.
@@ -259,27 +287,13 @@ TEST(SplitCreasedRegions, SplitsAShallowCreaseAndNotNoise) {
       return z + noise(random);
     });
   };
-  auto one_region = [](const PointGrid& g) {
-    Segmentation seg;
-    seg.width = g.width;
-    seg.height = g.height;
-    seg.labels.assign(g.width * g.height, 1);
-    Region region;
-    region.label = 1;
-    region.pixel_count = g.width * g.height;
-    region.centroid_cam = g.point_cam[g.Index(40, 30)];
-    region.plane.normal_cam = Eigen::Vector3d(-0.2, 0, 1).normalized();
-    region.plane.d = -region.plane.normal_cam.dot(region.centroid_cam);
-    seg.regions = {region};
-    return seg;
-  };
   NormalOptions normal_options;
   normal_options.window = 7;
   for (bool creased : {true, false}) {
     const PointGrid g = make(creased);
     const NormalMap normals =
         EstimateNormals(g, DetectJumpEdges(g), normal_options);
-    Segmentation seg = one_region(g);
+    Segmentation seg = OneRegion(g, Eigen::Vector3d(-0.2, 0, 1));
     const int splits =
         SplitCreasedRegions(g, normals, 0.15, CreaseSplitOptions(), &seg);
     if (!creased) {
@@ -291,12 +305,7 @@ TEST(SplitCreasedRegions, SplitsAShallowCreaseAndNotNoise) {
     ASSERT_EQ(seg.regions.size(), 2u);
     // Numbered in scan order: the left face first; nearly every pixel on
     // its own face's side of the crease.
-    int wrong = 0;
-    for (int v = 0; v < g.height; ++v) {
-      for (int u = 0; u < g.width; ++u) {
-        wrong += seg.labels[g.Index(u, v)] != (u < 50 ? 1 : 2);
-      }
-    }
+    const int wrong = OffTheirSide(seg, g, 50);
     EXPECT_LT(wrong, g.height * 3) << wrong;
     EXPECT_EQ(seg.regions[0].pixel_count + seg.regions[1].pixel_count,
               g.width * g.height);
@@ -340,26 +349,11 @@ TEST(SplitCreasedRegions, StrayNormalsDoNotSeedAPart) {
       normals.has_normal[g.Index(u, v)] = 1;
     }
   }
-  Segmentation seg;
-  seg.width = g.width;
-  seg.height = g.height;
-  seg.labels.assign(g.width * g.height, 1);
-  Region region;
-  region.label = 1;
-  region.pixel_count = g.width * g.height;
-  region.centroid_cam = g.point_cam[g.Index(40, 30)];
-  region.plane.normal_cam = Eigen::Vector3d(-0.3, 0, 1).normalized();
-  region.plane.d = -region.plane.normal_cam.dot(region.centroid_cam);
-  seg.regions = {region};
+  Segmentation seg = OneRegion(g, Eigen::Vector3d(-0.3, 0, 1));
   ASSERT_EQ(SplitCreasedRegions(g, normals, 0.15, CreaseSplitOptions(), &seg),
             1);
   ASSERT_EQ(seg.regions.size(), 2u);
-  int wrong = 0;
-  for (int v = 0; v < g.height; ++v) {
-    for (int u = 0; u < g.width; ++u) {
-      wrong += seg.labels[g.Index(u, v)] != (u < 40 ? 1 : 2);
-    }
-  }
+  const int wrong = OffTheirSide(seg, g, 40);
   EXPECT_LT(wrong, g.height * 2) << wrong;
   EXPECT_LT(AngleDeg(seg.regions[1].plane.normal_cam,
                      Eigen::Vector3d(slope_b, 0, -1).normalized()),
