@@ -318,17 +318,11 @@ bool LineFollows(const Line2& line,
   return 5 * near >= 4 * samples.size();
 }
 
-// Whether every sample lies within max_px of line.
-bool LineFollowsWithin(const Line2& line,
-                       const std::vector<Eigen::Vector2d>& samples,
-                       double max_px) {
+// Whether p lies within max_px of line.
+bool NearLine(const Line2& line, const Eigen::Vector2d& p, double max_px) {
   const double a = CGAL::to_double(line.a()), b = CGAL::to_double(line.b()),
                c = CGAL::to_double(line.c());
-  const double norm = std::hypot(a, b);
-  for (const Eigen::Vector2d& p : samples) {
-    if (std::abs(a * p.x() + b * p.y() + c) > max_px * norm) return false;
-  }
-  return true;
+  return std::abs(a * p.x() + b * p.y() + c) <= max_px * std::hypot(a, b);
 }
 
 void AddUnique(const std::vector<CandidateLine>& lines, int id,
@@ -536,9 +530,9 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
                FitBorderStretches(stretch_samples, options)) {
             bool followed = false;
             for (int id : out.per_face[smaller]) {
-              followed = followed ||
-                         (unless_followed &&
-                          LineFollows(out.lines[id].line, stretch.samples));
+              if (!unless_followed) break;
+              followed =
+                  followed || LineFollows(out.lines[id].line, stretch.samples);
             }
             if (followed) continue;
             const int id = static_cast<int>(out.lines.size());
@@ -556,8 +550,8 @@ CandidateLines MakeCandidateLines(const ExactStageInput& input,
       for (const Eigen::Vector2d& p : samples->second) {
         bool near = false;
         for (int id : separating) {
-          near = near || LineFollowsWithin(out.lines[id].line, {p},
-                                           options.roof_support_px);
+          near =
+              near || NearLine(out.lines[id].line, p, options.roof_support_px);
         }
         if (!near) rest.push_back(p);
       }
