@@ -51,8 +51,10 @@ struct ExactStageInput {
 struct ExactStageOptions {
   // A cell of a face's arrangement is judged by its own pixels when at
   // least this many pixel centres lie in it; smaller cells follow the
-  // neighbour they share most border with.
-  int min_cell_pixels = 8;
+  // neighbour they share most border with (random scenes, corners found:
+  // 12 pixels 0.8808, 8 0.8827, 5 0.8841, 3 0.8852, with 3% more vertices
+  // on ABW at 3).
+  int min_cell_pixels = 5;
   // A judged cell belongs to the face when at least this share of its
   // pixels carry the face's label, and no other label has more.
   double min_cell_share = 0.3;
