@@ -98,9 +98,11 @@ struct ExactStageOptions {
   // count. A thin face's cell may have
   // no line of its own to close it (it ends against missing data in an
   // edge too short for the Hough transform), and a face whose lines do not
-  // all pass "compare" may reach beyond its pixels.
+  // all pass "compare" may reach beyond its pixels. (box_above_foreign on
+  // random scenes, corners found: 0.1 0.8841, 0.05 0.8852, 0.03 0.8856 but
+  // an ABW region lost.)
   double box_below_coverage = 0.9;
-  double box_above_foreign = 0.1;
+  double box_above_foreign = 0.05;
   double box_margin_px = 0.5;
   double box_min_gain = 0.01;
   void Check() const;  // throws std::invalid_argument naming the field
