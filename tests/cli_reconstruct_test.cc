@@ -179,5 +179,51 @@ TEST(ReconstructCli, BadInputExitsTwoAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out.off"));
 }
 
+TEST(ReconstructCli, SolidOfTheViewIsClosedAndHoldsTheBox) {
+  TempDir dir;
+  const std::string prefix = SynthBox(dir);
+  auto result =
+      RunCli("reconstruct " + Quote(prefix + ".depth.png") + " --solid " +
+             Quote(dir / "solid.ply") + " --nef " + Quote(dir / "solid.nef3"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find("solid of 1 object(s), 3 faces swept"),
+            std::string::npos)
+      << result.output;
+  EXPECT_NE(ReadText(dir / "solid.nef3").find("Selective Nef Complex"),
+            std::string::npos);
+  // Scored from the command line against the scene's true box.
+  result =
+      RunCli("eval --solid " + Quote(dir / "solid.ply") + " " + Quote(prefix));
+  ASSERT_EQ(result.status, 0) << result.output;
+  const nlohmann::json score = nlohmann::json::parse(result.output);
+  EXPECT_TRUE(score["closed"].get<bool>());
+  EXPECT_GT(score["contained"].get<double>(), 0.99);
+  EXPECT_GT(score["volume"].get<double>(), score["true_volume"].get<double>());
+}
+
+TEST(ReconstructCli, BadSolidOptionsExitTwoAndWriteNothing) {
+  TempDir dir;
+  const std::string prefix = SynthBox(dir);
+  const std::string input = "reconstruct " + Quote(prefix + ".depth.png");
+  auto result = RunCli(input + " -o " + Quote(dir / "out.off") + " --nef " +
+                       Quote(dir / "out.nef3"));
+  EXPECT_EQ(result.status, 2) << result.output;  // --nef needs --solid
+  result = RunCli(input + " --solid " + Quote(dir / "out.stl"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  // A far bound in front of the box: refused, naming the input, and the
+  // B-rep's mesh is not written either.
+  result = RunCli(input + " -o " + Quote(dir / "out.off") + " --solid " +
+                  Quote(dir / "solid.off") + " --far 1");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("far bound"), std::string::npos)
+      << result.output;
+  EXPECT_NE(result.output.find("box.depth.png"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.off"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "solid.off"));
+  result = RunCli(input + " --solid " + Quote(dir / "solid.off") +
+                  " --jump-margin -1");
+  EXPECT_EQ(result.status, 2) << result.output;
+}
+
 }  // namespace
 }  // namespace rangebrep

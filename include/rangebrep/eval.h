@@ -213,6 +213,12 @@ EvalReport Evaluate(const std::string& result, const std::string& scene,
 // null, so every key is always there.
 std::string EvalReportToJson(const EvalReport& report, int indent = 2);
 
+// The true objects of a synthetic scene's gt.json (closed polyhedra, camera
+// frame) as one mesh, leaving out those named exclude_name (the floor slab,
+// which is not an object; FORMAT.md). InputError on a bad file.
+PolygonMesh LoadTrueObjects(const std::string& gt_json,
+                            const std::string& exclude_name = "floor");
+
 }  // namespace rangebrep
 
 #endif  // RANGEBREP_EVAL_H_

@@ -1,11 +1,14 @@
 // rangebrep eval RESULT SCENE: score a mesh or label image against a scene's
 // ground truth and print one JSON object (scenes/FORMAT.md, scoring).
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "cli/commands.h"
 #include "rangebrep/eval.h"
+#include "rangebrep/mesh.h"
+#include "rangebrep/solid.h"
 
 namespace rangebrep::cli {
 
@@ -14,6 +17,7 @@ void RegisterEval(CLI::App& app) {
     std::string result;
     std::string scene;
     EvalOptions options;
+    bool solid = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -37,7 +41,33 @@ void RegisterEval(CLI::App& app) {
                   "a visible corner is found within this many pixel "
                   "footprints of a result vertex")
       ->capture_default_str();
+  cmd->add_flag("--solid", args->solid,
+                "RESULT is a closed solid: score it against the true objects "
+                "(SCENE_PREFIX's gt.json objects but the floor, camera "
+                "frame; or a closed mesh file, .off or .ply, in RESULT's "
+                "frame) by exact volumes: closed, volume, IoU, share of the "
+                "truth inside");
   cmd->callback([args] {
+    if (args->solid) {
+      const std::string& t = args->scene;
+      const bool mesh_file =
+          t.size() > 4 && (t.compare(t.size() - 4, 4, ".off") == 0 ||
+                           t.compare(t.size() - 4, 4, ".ply") == 0);
+      const PolygonMesh truth =
+          mesh_file ? ReadMesh(t)
+                    : LoadTrueObjects(t.size() > 8 && t.compare(t.size() - 8, 8,
+                                                                ".gt.json") == 0
+                                          ? t
+                                          : t + ".gt.json");
+      const SolidScore score = ScoreSolid(ReadMesh(args->result), truth);
+      std::printf(
+          "{\"closed\": %s, \"volume\": %.17g, \"true_volume\": %.17g, "
+          "\"common_volume\": %.17g, \"iou\": %.6f, \"contained\": "
+          "%.6f}\n",
+          score.closed ? "true" : "false", score.volume, score.true_volume,
+          score.common_volume, score.iou, score.contained);
+      return;
+    }
     const EvalReport report =
         Evaluate(args->result, args->scene, args->options);
     std::cout << EvalReportToJson(report) << "\n";

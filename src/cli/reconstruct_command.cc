@@ -1,6 +1,9 @@
 // rangebrep reconstruct INPUT -o OUT.off|OUT.ply [--json OUT.json]
-// [--thesis-table OUT.txt] [--labels OUT.png] [--debug DIR]: the B-rep of the
-// visible faces of a range image (the main job, thesis chapter 3).
+// [--thesis-table OUT.txt] [--labels OUT.png] [--debug DIR] [--solid
+// OUT.off|OUT.ply [--nef OUT.nef3] [--far Z] [--no-support]]: the B-rep of
+// the visible faces of a range image (the main job, thesis chapter 3), and
+// the closed solid of what is an object or hidden behind one (issue 5).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -15,6 +18,7 @@
 #include "rangebrep/mesh.h"
 #include "rangebrep/point_grid.h"
 #include "rangebrep/reconstruction.h"
+#include "rangebrep/solid.h"
 
 namespace rangebrep::cli {
 namespace {
@@ -36,6 +40,10 @@ void RegisterReconstruct(CLI::App& app) {
     std::string labels;
     std::string debug;
     bool triangulate = false;
+    std::string solid;
+    std::string nef;
+    ViewSolidOptions solid_options;
+    bool no_support = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -55,19 +63,54 @@ void RegisterReconstruct(CLI::App& app) {
                   "1 (0 = none)");
   sub->add_option("--debug", args->debug,
                   "write a PNG of every intermediate map into this folder");
-  sub->callback([args] {
+  sub->add_option(
+      "--solid", args->solid,
+      "the closed solid of what is an object or hidden behind one from this "
+      "view (faces swept along the rays to the far bound, closed by the "
+      "support plane), .off or .ply (camera frame)");
+  sub->add_option("--nef", args->nef,
+                  "with --solid: the exact solid as a CGAL Nef_polyhedron_3 "
+                  "file");
+  sub->add_option("--far", args->solid_options.far_z,
+                  "with --solid: the far bound's depth (default: past the "
+                  "deepest measured point by the objects' extent)");
+  sub->add_option("--jump-margin", args->solid_options.jump_margin_px,
+                  "with --solid: widen faces by this many pixels beyond their "
+                  "jump edges (where the true outline may lie)")
+      ->capture_default_str();
+  sub->add_flag("--no-support", args->no_support,
+                "with --solid: sweep every face; no support plane (floor, "
+                "table) closes the objects");
+  sub->callback([args, sub] {
     args->read.Check();
     if (args->output.empty() && args->json.empty() &&
-        args->thesis_table.empty()) {
+        args->thesis_table.empty() && args->solid.empty()) {
       throw std::invalid_argument(
-          "reconstruct: give -o OUT.off|.ply, --json or --thesis-table");
+          "reconstruct: give -o OUT.off|.ply, --json, --thesis-table or "
+          "--solid");
     }
-    if (!args->output.empty() && !EndsWith(args->output, ".off") &&
-        !EndsWith(args->output, ".ply")) {
-      throw std::invalid_argument("reconstruct: -o must end in .off or .ply");
+    for (const std::string* path : {&args->output, &args->solid}) {
+      if (!path->empty() && !EndsWith(*path, ".off") &&
+          !EndsWith(*path, ".ply")) {
+        throw std::invalid_argument(
+            "reconstruct: -o and --solid must end in .off or .ply");
+      }
+    }
+    if (args->solid.empty() &&
+        (!args->nef.empty() || args->solid_options.far_z != 0.0 ||
+         args->no_support || sub->count("--jump-margin") > 0)) {
+      throw std::invalid_argument(
+          "reconstruct: --nef, --far, --jump-margin and --no-support need "
+          "--solid");
+    }
+    args->solid_options.find_support = !args->no_support;
+    args->solid_options.Check();
+    if (!(args->solid_options.far_z >= 0.0)) {
+      throw std::invalid_argument("reconstruct: --far must be positive");
     }
     for (const std::string* path :
-         {&args->output, &args->json, &args->thesis_table, &args->labels}) {
+         {&args->output, &args->json, &args->thesis_table, &args->labels,
+          &args->solid, &args->nef}) {
       CheckOutputFolder(*path);
     }
     std::string depth_path;
@@ -97,6 +140,22 @@ void RegisterReconstruct(CLI::App& app) {
       throw Failure(depth_path +
                     ": the B-rep's mesh fails its check: " + problem);
     }
+    ViewSolid solid;
+    if (!args->solid.empty()) {
+      double deepest = 0.0;
+      for (size_t i = 0; i < grid.point_cam.size(); ++i) {
+        if (grid.valid[i]) deepest = std::max(deepest, grid.point_cam[i].z());
+      }
+      try {
+        solid = BuildViewSolid(brep, grid.camera, deepest, args->solid_options);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(depth_path + ": " + e.what());
+      }
+      if (solid.mesh.faces.empty()) {
+        throw Failure(depth_path +
+                      ": no object to make a solid of (only a support plane)");
+      }
+    }
     // Each file is written whole (temporary file, rename); if a later one
     // fails, the earlier ones are removed again.
     std::vector<std::string> written;
@@ -122,6 +181,18 @@ void RegisterReconstruct(CLI::App& app) {
                    std::vector<uint16_t>(faces.begin(), faces.end()));
         written.push_back(args->labels);
       }
+      if (!args->solid.empty()) {
+        if (EndsWith(args->solid, ".ply")) {
+          WritePly(args->solid, solid.mesh);
+        } else {
+          WriteOff(args->solid, solid.mesh);
+        }
+        written.push_back(args->solid);
+      }
+      if (!args->nef.empty()) {
+        WriteFileAtomic(args->nef, solid.nef);
+        written.push_back(args->nef);
+      }
       if (!args->debug.empty()) {
         WriteReconstructionDebug(args->debug, grid, result);
       }
@@ -135,6 +206,16 @@ void RegisterReconstruct(CLI::App& app) {
         depth_path.c_str(), brep.faces.size(), brep.edges.size(),
         brep.vertices.size(), result.segmentation.timings.TotalMs(),
         result.exact.milliseconds);
+    if (!args->solid.empty()) {
+      std::printf(
+          "%s: solid of %d object(s), %d faces swept to z = %.6g%s; volume "
+          "%.6g\n",
+          depth_path.c_str(), solid.objects.objects, solid.swept_faces,
+          solid.far_z,
+          solid.objects.support_face >= 0 ? ", closed by the support plane"
+                                          : "",
+          solid.volume);
+    }
   });
 }
 

@@ -1,6 +1,6 @@
-// Internal to src/geom/: the exact numbers of the exact stage. Includes
-// CGAL, so only geom/ .cc files include it (DESIGN.md: CGAL stays out of
-// public headers).
+// Internal to src/geom/: the exact numbers of the exact stage (solid/ uses
+// its exact rounding too). Includes CGAL, so only geom/ and solid/ .cc files
+// include it (DESIGN.md: CGAL stays out of public headers).
 #ifndef RANGEBREP_GEOM_EXACT_GEOMETRY_H_
 #define RANGEBREP_GEOM_EXACT_GEOMETRY_H_
 

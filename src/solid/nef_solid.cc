@@ -1,0 +1,235 @@
+// The one translation unit that instantiates CGAL's Nef_polyhedron_3
+// (exact booleans of solids, issue 5).
+// Sorted output: the same solid gives the same text, byte for byte.
+#define CGAL_NEF3_SORT_OUTPUT 1
+
+#include "solid/nef_solid.h"
+
+#include <CGAL/IO/Nef_polyhedron_iostream_3.h>
+#include <CGAL/Nef_polyhedron_3.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/convert_nef_polyhedron_to_polygon_mesh.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include "geom/exact_geometry.h"
+
+namespace rangebrep::solid {
+
+using Nef = CGAL::Nef_polyhedron_3<Kernel>;
+using Mesh = CGAL::Surface_mesh<Point3>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+struct NefSolid::Impl {
+  Nef nef;
+};
+
+namespace {
+
+NefSolid::Impl* NewImpl(Nef nef) { return new NefSolid::Impl{std::move(nef)}; }
+
+}  // namespace
+
+NefSolid::NefSolid() : impl_(NewImpl(Nef())) {}
+
+namespace {
+
+// Six times the signed volume a closed soup bounds.
+Kernel::Exact_kernel::FT SixVolume(const Soup& soup) {
+  using Exact = Kernel::Exact_kernel;
+  std::vector<Exact::Vector_3> exact;
+  for (const Point3& p : soup.points) {
+    exact.push_back(CGAL::exact(p) - CGAL::ORIGIN);
+  }
+  Exact::FT six_volume(0);
+  for (const auto& polygon : soup.polygons) {
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
+      six_volume += CGAL::scalar_product(
+          exact[polygon[0]],
+          CGAL::cross_product(exact[polygon[k]], exact[polygon[k + 1]]));
+    }
+  }
+  return six_volume;
+}
+
+Nef NefOfManifoldSoup(const Soup& soup) {
+  Mesh mesh;
+  PMP::polygon_soup_to_polygon_mesh(soup.points, soup.polygons, mesh);
+  return Nef(mesh);
+}
+
+}  // namespace
+
+NefSolid NefSolid::FromClosedSoup(const Soup& soup) {
+  NefSolid out;
+  if (soup.polygons.empty()) return out;
+  if (PMP::is_polygon_soup_a_polygon_mesh(soup.polygons)) {
+    out.impl_.reset(NewImpl(NefOfManifoldSoup(soup)));
+    return out;
+  }
+  // Closed surfaces that touch at a vertex or an edge (Nef takes no mesh
+  // with two copies of a point): the touching points split one copy per
+  // fan, then each connected surface made a solid of its own, turned
+  // outward, and the solids united.
+  Soup split = soup;
+  PMP::orient_polygon_soup(split.points, split.polygons);
+  std::vector<std::size_t> parent(split.points.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&parent](std::size_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const auto& polygon : split.polygons) {
+    for (std::size_t v : polygon) parent[root(v)] = root(polygon[0]);
+  }
+  std::map<std::size_t, Soup> parts;
+  std::map<std::size_t, std::map<std::size_t, std::size_t>> index;
+  for (const auto& polygon : split.polygons) {
+    const std::size_t r = root(polygon[0]);
+    Soup& part = parts[r];
+    std::vector<std::size_t> loop;
+    for (std::size_t v : polygon) {
+      auto [it, added] = index[r].emplace(v, part.points.size());
+      if (added) part.points.push_back(split.points[v]);
+      loop.push_back(it->second);
+    }
+    part.polygons.push_back(loop);
+  }
+  for (auto& [r, part] : parts) {
+    auto less = [](const Point3& a, const Point3& b) {
+      return CGAL::compare_xyz(a, b) == CGAL::SMALLER;
+    };
+    std::vector<Point3> sorted = part.points;
+    std::sort(sorted.begin(), sorted.end(), less);
+    if (!PMP::is_polygon_soup_a_polygon_mesh(part.polygons) ||
+        std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+      // Pinched at a point of its own: no Nef polyhedron takes it.
+      throw std::invalid_argument("a surface that bounds no solid");
+    }
+    if (SixVolume(part) < 0) {
+      for (auto& polygon : part.polygons) {
+        std::reverse(polygon.begin(), polygon.end());
+      }
+    }
+    NefSolid piece;
+    piece.impl_.reset(NewImpl(NefOfManifoldSoup(part)));
+    out = out.Union(piece);
+  }
+  return out;
+}
+
+NefSolid NefSolid::UnionAll(const std::vector<Soup>& soups) {
+  std::vector<NefSolid> level;
+  for (const Soup& soup : soups) level.push_back(FromClosedSoup(soup));
+  while (level.size() > 1) {
+    std::vector<NefSolid> next;
+    for (size_t k = 0; k + 1 < level.size(); k += 2) {
+      next.push_back(level[k].Union(level[k + 1]));
+    }
+    if (level.size() % 2 == 1) next.push_back(level.back());
+    level = std::move(next);
+  }
+  return level.empty() ? NefSolid() : level[0];
+}
+
+NefSolid NefSolid::Union(const NefSolid& other) const {
+  if (IsEmpty()) return other;
+  if (other.IsEmpty()) return *this;
+  NefSolid out;
+  out.impl_.reset(NewImpl(impl_->nef + other.impl_->nef));
+  return out;
+}
+
+NefSolid NefSolid::Intersection(const NefSolid& other) const {
+  NefSolid out;
+  if (IsEmpty() || other.IsEmpty()) return out;
+  out.impl_.reset(NewImpl(impl_->nef * other.impl_->nef));
+  return out;
+}
+
+NefSolid NefSolid::Difference(const NefSolid& other) const {
+  if (IsEmpty() || other.IsEmpty()) return *this;
+  NefSolid out;
+  out.impl_.reset(NewImpl(impl_->nef - other.impl_->nef));
+  return out;
+}
+
+bool NefSolid::IsEmpty() const { return impl_->nef.is_empty(); }
+
+Soup NefSolid::Boundary() const {
+  Soup soup;
+  if (IsEmpty()) return soup;
+  CGAL::convert_nef_polyhedron_to_polygon_soup(impl_->nef, soup.points,
+                                               soup.polygons, false);
+  return soup;
+}
+
+FT NefSolid::Volume() const {
+  // The divergence theorem over the boundary's triangles, summed in the
+  // exact type (not as a chain of lazy numbers, whose exact evaluation
+  // recurses once per term).
+  Soup soup;
+  if (IsEmpty()) return FT(0);
+  CGAL::convert_nef_polyhedron_to_polygon_soup(impl_->nef, soup.points,
+                                               soup.polygons, true);
+  return FT(SixVolume(soup) / 6);
+}
+
+std::string NefSolid::Text() const {
+  std::ostringstream text;
+  Nef copy = impl_->nef;  // CGAL's writer takes a non-const one
+  text << copy;
+  return text.str();
+}
+
+PolygonMesh RoundedMesh(const Soup& soup) {
+  PolygonMesh mesh;
+  for (const Point3& p : soup.points) {
+    mesh.vertices.emplace_back(geom::RoundToNearest(p.x()),
+                               geom::RoundToNearest(p.y()),
+                               geom::RoundToNearest(p.z()));
+  }
+  for (const auto& polygon : soup.polygons) {
+    mesh.faces.emplace_back(polygon.begin(), polygon.end());
+  }
+  return mesh;
+}
+
+Soup TriangleSoup(const PolygonMesh& mesh) {
+  Soup soup;
+  for (const Eigen::Vector3d& p : mesh.vertices) {
+    soup.points.emplace_back(p.x(), p.y(), p.z());
+  }
+  for (const std::vector<int>& face : mesh.faces) {
+    if (face.size() == 3) {
+      soup.polygons.push_back(
+          {std::size_t(face[0]), std::size_t(face[1]), std::size_t(face[2])});
+      continue;
+    }
+    // A polygon of more corners, alone in a mesh, triangulated by CGAL (a
+    // constrained triangulation in its plane: right for non-convex ones).
+    Mesh piece;
+    std::vector<Mesh::Vertex_index> loop;
+    for (int v : face) loop.push_back(piece.add_vertex(soup.points[v]));
+    if (piece.add_face(loop) == Mesh::null_face()) continue;
+    PMP::triangulate_faces(piece);
+    for (const Mesh::Face_index f : piece.faces()) {
+      std::vector<std::size_t> tri;
+      for (const Mesh::Vertex_index v :
+           CGAL::vertices_around_face(piece.halfedge(f), piece)) {
+        tri.push_back(face[v.idx()]);
+      }
+      soup.polygons.push_back(tri);
+    }
+  }
+  return soup;
+}
+
+}  // namespace rangebrep::solid

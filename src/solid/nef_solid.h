@@ -1,0 +1,63 @@
+// Internal to src/solid/: exact solids as CGAL Nef polyhedra behind a small
+// interface, so that only nef_solid.cc instantiates Nef_polyhedron_3 (about
+// 100 s and 2 GB to compile). Includes CGAL's Epeck: solid/ .cc files only.
+#ifndef RANGEBREP_SOLID_NEF_SOLID_H_
+#define RANGEBREP_SOLID_NEF_SOLID_H_
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rangebrep/mesh.h"
+
+namespace rangebrep::solid {
+
+using Kernel = CGAL::Epeck;
+using FT = Kernel::FT;
+using Point3 = Kernel::Point_3;
+
+// Polygons as loops of point indices, CCW seen from outside; each planar.
+struct Soup {
+  std::vector<Point3> points;
+  std::vector<std::vector<std::size_t>> polygons;
+};
+
+// A regularised closed point set, exact. Copies share their data (Nef
+// polyhedra are reference counted).
+class NefSolid {
+ public:
+  NefSolid();  // empty
+  // The solid a closed, outward, manifold soup bounds (planar polygons).
+  static NefSolid FromClosedSoup(const Soup& soup);
+  // The union of closed soups, in a balanced tree of unions (each boolean
+  // costs with the size of its operands).
+  static NefSolid UnionAll(const std::vector<Soup>& soups);
+  NefSolid Union(const NefSolid& other) const;
+  NefSolid Intersection(const NefSolid& other) const;
+  NefSolid Difference(const NefSolid& other) const;
+  bool IsEmpty() const;
+  FT Volume() const;
+  // The boundary: per bounded volume, its outer shell, outward; facets with
+  // holes triangulated (CGAL's convert_nef_polyhedron_to_polygon_soup).
+  Soup Boundary() const;
+  std::string Text() const;  // CGAL's Nef_polyhedron_3 format, exact
+
+  struct Impl;  // defined in nef_solid.cc only
+
+ private:
+  std::shared_ptr<const Impl> impl_;
+};
+
+// The soup with every point rounded once to the nearest double.
+PolygonMesh RoundedMesh(const Soup& soup);
+
+// The exact value of a double mesh's vertices, fan-triangulated faces (a
+// rounded mesh's polygons are planar only to within rounding), as a soup.
+Soup TriangleSoup(const PolygonMesh& mesh);
+
+}  // namespace rangebrep::solid
+
+#endif  // RANGEBREP_SOLID_NEF_SOLID_H_

@@ -1,0 +1,201 @@
+// One view's occupied-or-hidden solid (issue 5) from exact B-reps: exact
+// volumes and vertices where the answer is known in closed form, and exact
+// containment of the true objects where it is not.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "exact_fixture.h"
+#include "grid_fixture.h"
+#include "rangebrep/exact_stage.h"
+#include "rangebrep/solid.h"
+
+namespace rangebrep {
+namespace {
+
+using ::rangebrep::testing::ExactScene;
+using ::rangebrep::testing::MakeExactScene;
+using ::rangebrep::testing::OrthoCamera;
+using ::rangebrep::testing::PinholeCamera;
+
+Polyhedron Moved(Polyhedron p, const Eigen::Vector3d& t) {
+  for (auto& v : p.vertices) v += t;
+  return p;
+}
+
+// Camera frame: x right, y down, z away from the sensor. A 40 x 25 x 30
+// box standing on a floor whose top is the plane z = 130 (the box's top at
+// z = 100), seen straight down by an orthographic camera (100 x 80 scene
+// units): the B-rep of its top and of the floor around it, by hand.
+struct BoxOnFloor {
+  Camera camera = OrthoCamera(200, 160, 0.5);
+  BRep brep;
+  BoxOnFloor() {
+    auto vertex = [&](int x, int y, int z) {
+      BRepVertex v;
+      v.point_cam = Eigen::Vector3d(x, y, z);
+      v.exact_cam = {std::to_string(x), std::to_string(y), std::to_string(z)};
+      v.uv = camera.Project(v.point_cam);
+      brep.vertices.push_back(v);
+      return static_cast<int>(brep.vertices.size()) - 1;
+    };
+    // A loop of new vertices at depth z, its edges of the given kind.
+    auto loop = [&](const std::vector<std::array<int, 2>>& xy, int z,
+                    EdgeKind kind, int face) {
+      BRepLoop out;
+      for (const auto& p : xy) out.vertices.push_back(vertex(p[0], p[1], z));
+      for (size_t k = 0; k < xy.size(); ++k) {
+        BRepEdge edge;
+        edge.v0 = out.vertices[k];
+        edge.v1 = out.vertices[(k + 1) % xy.size()];
+        edge.kind = kind;
+        edge.face_left = face;
+        out.edges.push_back(static_cast<int>(brep.edges.size()));
+        brep.edges.push_back(edge);
+      }
+      return out;
+    };
+    // CCW seen from the sensor (normals along -z); the hole CW.
+    BRepFace top;
+    top.normal_cam = {0, 0, -1};
+    top.d = 100;
+    top.pixel_count = 80 * 50;
+    top.outer = loop({{-20, -10}, {-20, 15}, {20, 15}, {20, -10}}, 100,
+                     EdgeKind::kJump, 0);
+    BRepFace floor;
+    floor.normal_cam = {0, 0, -1};
+    floor.d = 130;
+    floor.pixel_count = 200 * 160 - 80 * 50;
+    floor.outer = loop({{-50, -40}, {-50, 40}, {50, 40}, {50, -40}}, 130,
+                       EdgeKind::kBorder, 1);
+    floor.holes = {loop({{-20, -10}, {20, -10}, {20, 15}, {-20, 15}}, 130,
+                        EdgeKind::kJump, 1)};
+    brep.faces = {top, floor};
+  }
+};
+
+TEST(SceneObjects, FloorIsTheSupportAndTheBoxAnObject) {
+  const BoxOnFloor scene;
+  const SceneObjects objects = FindSceneObjects(scene.brep, scene.camera);
+  EXPECT_EQ(objects.support_face, 1);
+  EXPECT_EQ(objects.objects, 1);
+  EXPECT_EQ(objects.object_of_face, (std::vector<int>{0, -1}));
+  ViewSolidOptions no_support;
+  no_support.find_support = false;
+  EXPECT_EQ(FindSceneObjects(scene.brep, scene.camera, no_support).objects, 2);
+}
+
+TEST(SceneObjects, ABoxAloneHasNoSupportPlane) {
+  // Three faces seen, each with the others' corners behind its plane.
+  const Camera camera = PinholeCamera(320, 240, 500.0);
+  const ExactScene exact =
+      MakeExactScene({Moved(MakeBox({30, 30, 30}), {30, 20, 220})}, camera);
+  const BRep brep = BuildBRep(exact.input).brep;
+  ASSERT_EQ(brep.faces.size(), 3u);
+  const SceneObjects objects = FindSceneObjects(brep, camera);
+  EXPECT_EQ(objects.support_face, -1);
+  EXPECT_EQ(objects.objects, 1);
+}
+
+TEST(ViewSolid, BoxSeenStraightDownIsExactlyTheBox) {
+  const BoxOnFloor scene;
+  ViewSolidOptions options;
+  options.jump_margin_px = 0.0;
+  const ViewSolid solid =
+      BuildViewSolid(scene.brep, scene.camera, 130.0, options);
+  // The top swept down the rays and cut by the floor: the box itself.
+  EXPECT_EQ(solid.volume, 40.0 * 25.0 * 30.0);
+  EXPECT_EQ(solid.swept_faces, 1);
+  EXPECT_GT(solid.far_z, 130.0);
+  std::set<std::array<double, 3>> corners;
+  for (const Eigen::Vector3d& p : solid.mesh.vertices) {
+    corners.insert({p.x(), p.y(), p.z()});
+  }
+  std::set<std::array<double, 3>> expected;
+  for (double x : {-20, 20}) {
+    for (double y : {-10, 15}) {
+      for (double z : {100, 130}) expected.insert({x, y, z});
+    }
+  }
+  EXPECT_EQ(corners, expected);
+  EXPECT_EQ(solid.mesh.faces.size(), 6u);  // coplanar pieces merged
+  EXPECT_NE(solid.nef.find("Selective Nef Complex"), std::string::npos);
+  // With no support plane the top is swept to the far bound.
+  options.find_support = false;
+  options.far_z = 160.0;
+  const ViewSolid swept =
+      BuildViewSolid(scene.brep, scene.camera, 130.0, options);
+  EXPECT_EQ(swept.volume,
+            40.0 * 25.0 * 60.0 + (100.0 * 80.0 - 40.0 * 25.0) * 30.0);
+}
+
+TEST(ViewSolid, JumpMarginWidensTheTopByHalfAPixelEachSide) {
+  const BoxOnFloor scene;
+  ViewSolidOptions options;
+  options.jump_margin_px = 0.5;  // 0.25 units
+  const ViewSolid solid =
+      BuildViewSolid(scene.brep, scene.camera, 130.0, options);
+  EXPECT_EQ(solid.jump_strips, 4);
+  // A strip 0.25 wide along each of the four sides, 30 deep (the corners'
+  // squares are not swept).
+  EXPECT_EQ(solid.volume, 40.0 * 25.0 * 30.0 + 2 * (40.0 + 25.0) * 0.25 * 30.0);
+}
+
+// Exact inputs with a pinhole camera: objects seen obliquely, one hiding
+// part of the other, one hiding part of itself (the L). The solid must be
+// closed and outward and hold every true object whole.
+TEST(ViewSolid, PinholeSolidHoldsEveryObject) {
+  const Camera camera = PinholeCamera(320, 240, 500.0);
+  const Polyhedron back = Moved(MakeBox({60, 40, 30}), {10, 5, 260});
+  const Polyhedron front = Moved(MakeBox({20, 20, 20}), {-5, 0, 200});
+  const Polyhedron l = Moved(
+      MakePrism({{0, 0}, {30, 0}, {30, 10}, {10, 10}, {10, 30}, {0, 30}}, 20),
+      {-60, -45, 215});
+  const ExactScene exact = MakeExactScene({back, front, l}, camera);
+  const BRep brep = BuildBRep(exact.input).brep;
+  ViewSolidOptions options;
+  // The back box shows one face only, behind everything: by the support
+  // rule it would be a wall the others stand against.
+  options.find_support = false;
+  const ViewSolid solid = BuildViewSolid(brep, camera, 300.0, options);
+  EXPECT_EQ(solid.objects.support_face, -1);
+  EXPECT_EQ(solid.objects.objects, 3);
+  EXPECT_GT(solid.volume, 0.0);
+  const SolidScore score =
+      ScoreSolid(solid.mesh, PolyhedraToMesh({back, front, l}));
+  EXPECT_TRUE(score.closed);
+  EXPECT_NEAR(score.volume, solid.volume, 1e-9 * solid.volume);
+  // Not exactly 1: the strips leave the corners' squares beyond two jump
+  // edges out.
+  EXPECT_GT(score.contained, 1.0 - 1e-5);
+}
+
+TEST(ViewSolid, FarBoundBeforeAVertexIsRefused) {
+  const BoxOnFloor scene;
+  ViewSolidOptions options;
+  options.far_z = 90.0;  // the box's top is at 100
+  EXPECT_THROW(BuildViewSolid(scene.brep, scene.camera, 130.0, options),
+               std::invalid_argument);
+  options.far_z = -1.0;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+}
+
+TEST(ScoreSolid, BoxAgainstItselfAndAgainstAHalf) {
+  const Polyhedron box = MakeBox({2, 2, 2});
+  const PolygonMesh mesh = PolyhedraToMesh({box});
+  SolidScore score = ScoreSolid(mesh, mesh);
+  EXPECT_TRUE(score.closed);
+  EXPECT_EQ(score.volume, 8.0);
+  EXPECT_EQ(score.iou, 1.0);
+  const PolygonMesh half = PolyhedraToMesh({Moved(box, {1, 0, 0})});
+  score = ScoreSolid(mesh, half);
+  EXPECT_EQ(score.common_volume, 4.0);
+  EXPECT_EQ(score.contained, 0.5);
+  EXPECT_DOUBLE_EQ(score.iou, 4.0 / 12.0);
+  PolygonMesh open = mesh;
+  open.faces.pop_back();
+  EXPECT_FALSE(ScoreSolid(open, mesh).closed);
+}
+
+}  // namespace
+}  // namespace rangebrep
