@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <string>
 
 #include "rangebrep/eval.h"
@@ -223,6 +224,54 @@ TEST(ReconstructCli, BadSolidOptionsExitTwoAndWriteNothing) {
   result = RunCli(input + " --solid " + Quote(dir / "solid.off") +
                   " --jump-margin -1");
   EXPECT_EQ(result.status, 2) << result.output;
+}
+
+TEST(FuseCli, FusesTheSharedViewsAndRefusesBadPoses) {
+  TempDir dir;
+  auto result = RunCli("fuse " + Quote(dir / "missing.poses.json") + " -o " +
+                       Quote(dir / "out.off"));
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.output.find("missing.poses.json"), std::string::npos);
+  // A pose that is not a rotation (a scale), and a depth file that is not
+  // there: refused, naming the file, nothing written.
+  ::rangebrep::testing::WriteText(
+      dir / "bad.poses.json",
+      R"({"views": [{"depth": "v0.depth.png", "R": [[2, 0, 0], [0, 1, 0],)"
+      R"( [0, 0, 1]], "t": [0, 0, 0]}]})");
+  result = RunCli("fuse " + Quote(dir / "bad.poses.json") + " -o " +
+                  Quote(dir / "out.off"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("not a rotation"), std::string::npos)
+      << result.output;
+  ::rangebrep::testing::WriteText(
+      dir / "gone.poses.json",
+      R"({"views": [{"depth": "v0.depth.png", "R": [[1, 0, 0], [0, 1, 0],)"
+      R"( [0, 0, 1]], "t": [0, 0, 0]}]})");
+  result = RunCli("fuse " + Quote(dir / "gone.poses.json") + " -o " +
+                  Quote(dir / "out.off"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("v0.depth.png"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.off"));
+  const std::string shared = ::rangebrep::testing::SharedDir();
+  if (shared.empty()) GTEST_SKIP() << "../shared is absent: fusing skipped";
+  result =
+      RunCli("fuse " + Quote(shared + "/multiview/mv_box.poses.json") + " -o " +
+             Quote(dir / "box.ply") + " --json " + Quote(dir / "box.json") +
+             " --nef " + Quote(dir / "box.nef3"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find("6 views fused"), std::string::npos);
+  const nlohmann::json json = nlohmann::json::parse(ReadText(dir / "box.json"));
+  EXPECT_EQ(json["views"].size(), 6u);
+  // Every view carved some face of the fused solid.
+  std::set<int> seeing;
+  for (const auto& face : json["faces"]) {
+    for (const auto& view : face["seen_by"]) seeing.insert(view.get<int>());
+  }
+  EXPECT_EQ(seeing, (std::set<int>{0, 1, 2, 3, 4, 5}));
+  result = RunCli("eval --solid " + Quote(dir / "box.ply") + " " +
+                  Quote(shared + "/multiview/mv_box.object.off"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_GE(nlohmann::json::parse(result.output)["iou"].get<double>(), 0.95);
 }
 
 }  // namespace

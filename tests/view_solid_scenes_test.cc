@@ -1,6 +1,7 @@
 // One view's occupied-or-hidden solid on noisy scenes (issue 5, "What it
 // must reach": single-view solids closed, outward, holding at least 0.99 of
-// the true objects): the bundled scenes and the views of ../shared/multiview.
+// the true objects): the bundled scenes and the views of ../shared/multiview;
+// and the solids fused from those views.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "rangebrep/eval.h"
+#include "rangebrep/fuse.h"
 #include "rangebrep/io.h"
 #include "rangebrep/point_grid.h"
 #include "rangebrep/reconstruction.h"
@@ -84,6 +86,24 @@ TEST(ViewSolidScenes, MultiviewViewsHoldTheObject) {
     }
   }
   EXPECT_EQ(scored, 6);
+}
+
+// The fused solid of each shared multi-view object (issue 5: closed,
+// outward, volume IoU with the true object at least 0.95, at least 0.98 of
+// it inside).
+TEST(FusedScenes, MultiviewObjects) {
+  RANGEBREP_REQUIRE_SHARED(multiview, "multiview");
+  for (const char* object : {"mv_L", "mv_box"}) {
+    const std::string prefix = multiview + "/" + object;
+    const FusedSolid fused = Fuse(ReadPosesJson(prefix + ".poses.json"));
+    EXPECT_EQ(fused.views.size(), 6u);
+    EXPECT_GT(fused.volume, 0.0) << object;
+    const SolidScore score =
+        ScoreSolid(fused.Mesh(), ReadMesh(prefix + ".object.off"));
+    EXPECT_TRUE(score.closed) << object;
+    EXPECT_GE(score.iou, 0.95) << object;
+    EXPECT_GE(score.contained, 0.98) << object;
+  }
 }
 
 }  // namespace

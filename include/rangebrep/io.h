@@ -119,6 +119,18 @@ std::string ReadFileBytes(const std::string& path);
 // place. InputError if the folder is not writable.
 void WriteFileAtomic(const std::string& path, const std::string& bytes);
 
+// One view of a multi-view scene: its depth file (the camera file beside
+// it) and its camera-to-world pose, X_world = rotation X_cam + translation.
+struct PosedView {
+  std::string depth_path;  // relative names are taken from the poses' folder
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+};
+// A POSES.json (scenes/FORMAT.md): "views", each "depth", "R" (3 rows of
+// 3) and "t". InputError on a bad file, a missing field, a non-finite
+// number or an R that is not a rotation.
+std::vector<PosedView> ReadPosesJson(const std::string& path);
+
 }  // namespace rangebrep
 
 #endif  // RANGEBREP_IO_H_

@@ -20,6 +20,7 @@ void RegisterEval(CLI::App& app);         // eval_command.cc
 void RegisterSegment(CLI::App& app);      // segment_command.cc
 void RegisterSegcomp(CLI::App& app);      // segcomp_command.cc
 void RegisterReconstruct(CLI::App& app);  // reconstruct_command.cc
+void RegisterFuse(CLI::App& app);         // fuse_command.cc
 
 // Shared by the commands that read one range image (common.cc): INPUT,
 // --camera and --mask.

@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   rangebrep::cli::RegisterSynth(app);
   rangebrep::cli::RegisterEval(app);
   rangebrep::cli::RegisterReconstruct(app);
+  rangebrep::cli::RegisterFuse(app);
   rangebrep::cli::RegisterSegment(app);
   rangebrep::cli::RegisterSegcomp(app);
   try {

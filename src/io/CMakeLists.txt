@@ -13,5 +13,6 @@ rangebrep_stage(io SOURCES
     off_read.cc
     ply_read.cc
     mesh_io.cc
+    poses_json.cc
   DEPENDS rangebrep_camera
   PRIVATE_DEPENDS PNG::PNG TIFF::TIFF nlohmann_json::nlohmann_json)

@@ -7,7 +7,6 @@
 
 #include <CGAL/IO/Nef_polyhedron_iostream_3.h>
 #include <CGAL/Nef_polyhedron_3.h>
-#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Surface_mesh.h>
@@ -59,6 +58,65 @@ Kernel::Exact_kernel::FT SixVolume(const Soup& soup) {
   return six_volume;
 }
 
+// The soup with each point that several fans of polygons share (surfaces
+// touching there) copied once per fan, so that every point has one fan.
+// Fans: the polygons around a point joined across the edges they share
+// there (PMP's orient_polygon_soup does this too, but can loop forever on
+// a soup it cannot orient).
+Soup SplitFans(const Soup& soup) {
+  Soup out = soup;
+  // Around each point: (polygon, its corner index) of every use.
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> uses(
+      soup.points.size());
+  for (std::size_t f = 0; f < soup.polygons.size(); ++f) {
+    for (std::size_t k = 0; k < soup.polygons[f].size(); ++k) {
+      uses[soup.polygons[f][k]].push_back({f, k});
+    }
+  }
+  for (std::size_t v = 0; v < uses.size(); ++v) {
+    const auto& around = uses[v];
+    if (around.size() < 2) continue;
+    // Two uses are joined when their polygons share an edge at v: the
+    // next or previous corner of one is the next or previous of the other.
+    auto neighbours = [&](std::size_t u) {
+      const auto& polygon = soup.polygons[around[u].first];
+      const std::size_t n = polygon.size(), k = around[u].second;
+      return std::array<std::size_t, 2>{polygon[(k + 1) % n],
+                                        polygon[(k + n - 1) % n]};
+    };
+    std::vector<int> fan(around.size(), -1);
+    int fans = 0;
+    for (std::size_t start = 0; start < around.size(); ++start) {
+      if (fan[start] >= 0) continue;
+      std::vector<std::size_t> stack = {start};
+      fan[start] = fans;
+      while (!stack.empty()) {
+        const std::size_t u = stack.back();
+        stack.pop_back();
+        const auto nu = neighbours(u);
+        for (std::size_t w = 0; w < around.size(); ++w) {
+          if (fan[w] >= 0) continue;
+          const auto nw = neighbours(w);
+          if (nu[0] == nw[1] || nu[1] == nw[0] || nu[0] == nw[0] ||
+              nu[1] == nw[1]) {
+            fan[w] = fans;
+            stack.push_back(w);
+          }
+        }
+      }
+      ++fans;
+    }
+    for (int k = 1; k < fans; ++k) {
+      const std::size_t copy = out.points.size();
+      out.points.push_back(soup.points[v]);
+      for (std::size_t u = 0; u < around.size(); ++u) {
+        if (fan[u] == k) out.polygons[around[u].first][around[u].second] = copy;
+      }
+    }
+  }
+  return out;
+}
+
 Nef NefOfManifoldSoup(const Soup& soup) {
   Mesh mesh;
   PMP::polygon_soup_to_polygon_mesh(soup.points, soup.polygons, mesh);
@@ -78,8 +136,7 @@ NefSolid NefSolid::FromClosedSoup(const Soup& soup) {
   // with two copies of a point): the touching points split one copy per
   // fan, then each connected surface made a solid of its own, turned
   // outward, and the solids united.
-  Soup split = soup;
-  PMP::orient_polygon_soup(split.points, split.polygons);
+  Soup split = SplitFans(soup);
   std::vector<std::size_t> parent(split.points.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto root = [&parent](std::size_t v) {
@@ -163,11 +220,45 @@ NefSolid NefSolid::Difference(const NefSolid& other) const {
 
 bool NefSolid::IsEmpty() const { return impl_->nef.is_empty(); }
 
+NefSolid NefSolid::Transformed(const std::array<double, 9>& r,
+                               const std::array<double, 3>& t) const {
+  if (IsEmpty()) return *this;
+  Nef moved = impl_->nef;
+  moved.transform(Kernel::Aff_transformation_3(
+      r[0], r[1], r[2], t[0], r[3], r[4], r[5], t[1], r[6], r[7], r[8], t[2]));
+  NefSolid out;
+  out.impl_.reset(NewImpl(std::move(moved)));
+  return out;
+}
+
 Soup NefSolid::Boundary() const {
   Soup soup;
   if (IsEmpty()) return soup;
-  CGAL::convert_nef_polyhedron_to_polygon_soup(impl_->nef, soup.points,
-                                               soup.polygons, false);
+  Soup nef;
+  CGAL::convert_nef_polyhedron_to_polygon_soup(impl_->nef, nef.points,
+                                               nef.polygons, false);
+  soup.points = std::move(nef.points);
+  // A facet that touches itself at a vertex comes as one cycle through it
+  // twice: cut into simple loops there (each a polygon of the facet).
+  for (const auto& polygon : nef.polygons) {
+    std::vector<std::size_t> path;
+    std::map<std::size_t, std::size_t> at;  // vertex -> position in path
+    for (std::size_t v : polygon) {
+      const auto seen = at.find(v);
+      if (seen == at.end()) {
+        at[v] = path.size();
+        path.push_back(v);
+        continue;
+      }
+      std::vector<std::size_t> loop(path.begin() + seen->second, path.end());
+      for (std::size_t k = seen->second + 1; k < path.size(); ++k) {
+        at.erase(path[k]);
+      }
+      path.resize(seen->second + 1);
+      if (loop.size() >= 3) soup.polygons.push_back(loop);
+    }
+    if (path.size() >= 3) soup.polygons.push_back(path);
+  }
   return soup;
 }
 

@@ -6,12 +6,14 @@
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "rangebrep/mesh.h"
+#include "rangebrep/solid.h"
 
 namespace rangebrep::solid {
 
@@ -39,6 +41,10 @@ class NefSolid {
   NefSolid Intersection(const NefSolid& other) const;
   NefSolid Difference(const NefSolid& other) const;
   bool IsEmpty() const;
+  // The image under X' = R X + t (R row-major, exact values of the
+  // doubles): any invertible affine map keeps planes planes, exactly.
+  NefSolid Transformed(const std::array<double, 9>& rotation,
+                       const std::array<double, 3>& translation) const;
   FT Volume() const;
   // The boundary: per bounded volume, its outer shell, outward; facets with
   // holes triangulated (CGAL's convert_nef_polyhedron_to_polygon_soup).
@@ -50,6 +56,10 @@ class NefSolid {
  private:
   std::shared_ptr<const Impl> impl_;
 };
+
+// BuildViewSolid's exact solid (ViewSolid's other fields in report).
+NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
+                      const ViewSolidOptions& options, ViewSolid* report);
 
 // The soup with every point rounded once to the nearest double.
 PolygonMesh RoundedMesh(const Soup& soup);

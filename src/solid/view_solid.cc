@@ -267,12 +267,14 @@ std::vector<Soup> JumpStrips(const BRep& brep,
 
 }  // namespace
 
-ViewSolid BuildViewSolid(const BRep& brep, const Camera& camera,
-                         double deepest_z, const ViewSolidOptions& options) {
+namespace solid {
+
+NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
+                      const ViewSolidOptions& options, ViewSolid* report) {
   options.Check();
   camera.Check();
   const std::lock_guard<std::recursive_mutex> hold(geom::CgalLock());
-  ViewSolid out;
+  ViewSolid& out = *report;
   out.objects = FindSceneObjects(brep, camera, options);
   std::vector<Point3> points;
   for (const BRepVertex& v : brep.vertices) {
@@ -309,7 +311,7 @@ ViewSolid BuildViewSolid(const BRep& brep, const Camera& camera,
     any = true;
     deepest = std::max(deepest, p.z());
   }
-  if (!any) return out;  // nothing but a support plane, or nothing
+  if (!any) return NefSolid();  // nothing but a support plane, or nothing
   const double extent = std::max(
       {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-6 * std::abs(deepest)});
   out.far_z = options.far_z > 0.0 ? options.far_z : deepest + extent;
@@ -389,8 +391,18 @@ ViewSolid BuildViewSolid(const BRep& brep, const Camera& camera,
                 ? NefSolid()
                 : solid.Intersection(NefSolid::FromClosedSoup(above));
   }
-  const Soup boundary = solid.Boundary();
-  out.mesh = solid::RoundedMesh(boundary);
+  return solid;
+}
+
+}  // namespace solid
+
+ViewSolid BuildViewSolid(const BRep& brep, const Camera& camera,
+                         double deepest_z, const ViewSolidOptions& options) {
+  const std::lock_guard<std::recursive_mutex> hold(geom::CgalLock());
+  ViewSolid out;
+  const NefSolid solid =
+      solid::BuildViewNef(brep, camera, deepest_z, options, &out);
+  out.mesh = solid::RoundedMesh(solid.Boundary());
   out.volume = geom::RoundToNearest(solid.Volume());
   out.nef = solid.Text();
   return out;

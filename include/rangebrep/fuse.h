@@ -1,0 +1,85 @@
+// The complete B-rep of an object from several posed views (issue 5; the
+// thesis's "ultimate aim", its chapter 5): each view's occupied-or-hidden
+// solid, moved into the world frame exactly, intersected over all views.
+#ifndef RANGEBREP_FUSE_H_
+#define RANGEBREP_FUSE_H_
+
+#include <string>
+#include <vector>
+
+#include "rangebrep/io.h"
+#include "rangebrep/mesh.h"
+#include "rangebrep/reconstruction.h"
+#include "rangebrep/solid.h"
+
+namespace rangebrep {
+
+struct FuseOptions {
+  ReconstructionOptions reconstruction;
+  ViewSolidOptions solid;
+  void Check() const;  // throws std::invalid_argument naming the field
+};
+
+struct FusedFace {
+  std::vector<int> vertices;  // CCW seen from outside
+  // Views whose reconstructed faces lie on this face's plane (exactly), and
+  // views whose support plane it lies on (the floor closing the object).
+  std::vector<int> seen_by;
+  std::vector<int> support_of;
+};
+
+struct FusedEdge {
+  int v0 = 0;
+  int v1 = 0;
+  // Faces that run along it from v0 to v1 (left) and from v1 to v0 (right);
+  // one each on a closed, manifold solid.
+  std::vector<int> faces_left;
+  std::vector<int> faces_right;
+};
+
+struct FusedView {
+  std::string depth_path;
+  int faces = 0;    // of its B-rep
+  int objects = 0;  // swept
+  bool support = false;
+  double volume = 0.0;        // of its solid
+  double milliseconds = 0.0;  // reconstruction and solid
+};
+
+struct FusedSolid {
+  // World frame, each coordinate the exact value rounded once.
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<std::string, 3>> exact_vertices;  // rationals
+  std::vector<FusedFace> faces;
+  std::vector<FusedEdge> edges;
+  std::string nef;  // CGAL Nef_polyhedron_3 text, exact
+  double volume = 0.0;
+  std::vector<FusedView> views;
+  double fuse_milliseconds = 0.0;  // the intersections and the B-rep
+  PolygonMesh Mesh() const;
+};
+
+// Reconstructs every view, builds its solid, and intersects them. Throws
+// InputError for a bad depth or camera file (naming it).
+FusedSolid Fuse(const std::vector<PosedView>& views,
+                const FuseOptions& options = {});
+
+// The same from views already reconstructed: each one's B-rep, camera,
+// deepest measured depth and pose (depth_path only names it).
+struct ReconstructedView {
+  BRep brep;
+  Camera camera;
+  double deepest_z = 0.0;
+  PosedView pose;
+  double milliseconds = 0.0;  // its reconstruction, for the report
+};
+FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
+                             const ViewSolidOptions& options = {});
+
+// The fused B-rep as JSON: vertices (xyz, exact), faces (loop, seen_by,
+// support_of), edges (vertices, faces on each side), views.
+std::string FusedSolidToJson(const FusedSolid& solid, int indent = 1);
+
+}  // namespace rangebrep
+
+#endif  // RANGEBREP_FUSE_H_

@@ -1,0 +1,108 @@
+// rangebrep fuse POSES.json -o OUT.off|OUT.ply [--nef OUT.nef3] [--json
+// OUT.json]: several posed views fused into one closed solid of the object,
+// in the world frame (issue 5).
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "rangebrep/errors.h"
+#include "rangebrep/fuse.h"
+#include "rangebrep/io.h"
+#include "rangebrep/mesh.h"
+
+namespace rangebrep::cli {
+namespace {
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+void RegisterFuse(CLI::App& app) {
+  struct Args {
+    std::string poses;
+    std::string output;
+    std::string nef;
+    std::string json;
+    FuseOptions options;
+    bool no_support = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "fuse",
+      "Several posed views fused into one closed solid of the object (world "
+      "frame): each view's occupied-or-hidden solid, intersected");
+  sub->add_option("POSES", args->poses,
+                  "POSES.json: views, each a depth file (its camera file "
+                  "beside it) and its camera-to-world pose R, t")
+      ->required();
+  sub->add_option("-o,--output", args->output,
+                  "the fused solid, .off or .ply (world frame)");
+  sub->add_option("--nef", args->nef,
+                  "the exact solid as a CGAL Nef_polyhedron_3 file");
+  sub->add_option("--json", args->json,
+                  "the fused B-rep as JSON: vertices (exact too), faces with "
+                  "the views that saw them, edges with their faces");
+  sub->add_option("--jump-margin", args->options.solid.jump_margin_px,
+                  "widen each view's faces by this many pixels beyond their "
+                  "jump edges")
+      ->capture_default_str();
+  sub->add_flag("--no-support", args->no_support,
+                "no support plane (floor) closes the views' solids");
+  sub->callback([args] {
+    if (args->output.empty() && args->nef.empty() && args->json.empty()) {
+      throw std::invalid_argument(
+          "fuse: give -o OUT.off|.ply, --nef or --json");
+    }
+    if (!args->output.empty() && !EndsWith(args->output, ".off") &&
+        !EndsWith(args->output, ".ply")) {
+      throw std::invalid_argument("fuse: -o must end in .off or .ply");
+    }
+    args->options.solid.find_support = !args->no_support;
+    args->options.Check();
+    for (const std::string* path : {&args->output, &args->nef, &args->json}) {
+      CheckOutputFolder(*path);
+    }
+    const std::vector<PosedView> views = ReadPosesJson(args->poses);
+    const FusedSolid solid = Fuse(views, args->options);
+    if (solid.faces.empty()) {
+      throw Failure(args->poses + ": the views' solids have nothing in common");
+    }
+    std::vector<std::string> written;
+    try {
+      if (!args->output.empty()) {
+        if (EndsWith(args->output, ".ply")) {
+          WritePly(args->output, solid.Mesh());
+        } else {
+          WriteOff(args->output, solid.Mesh());
+        }
+        written.push_back(args->output);
+      }
+      if (!args->nef.empty()) {
+        WriteFileAtomic(args->nef, solid.nef);
+        written.push_back(args->nef);
+      }
+      if (!args->json.empty()) {
+        WriteFileAtomic(args->json, FusedSolidToJson(solid));
+        written.push_back(args->json);
+      }
+    } catch (...) {
+      RemoveWritten(written);
+      throw;
+    }
+    double views_ms = 0.0;
+    for (const FusedView& view : solid.views) views_ms += view.milliseconds;
+    std::printf(
+        "%s: %zu views fused: %zu faces, %zu edges, %zu vertices, volume "
+        "%.6g; views %.0f ms, intersection %.0f ms\n",
+        args->poses.c_str(), solid.views.size(), solid.faces.size(),
+        solid.edges.size(), solid.vertices.size(), solid.volume, views_ms,
+        solid.fuse_milliseconds);
+  });
+}
+
+}  // namespace rangebrep::cli

@@ -1,0 +1,249 @@
+// Several posed views fused into one closed solid (issue 5): each view's
+// occupied-or-hidden solid, moved into the world frame by its pose (an
+// exact affine map of the exact solid), intersected over all views. Every
+// view's solid contains the object, so their intersection does, and each
+// view carves away what it saw to be empty.
+#include "rangebrep/fuse.h"
+
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "geom/cgal_lock.h"
+#include "geom/exact_geometry.h"
+#include "solid/nef_solid.h"
+
+namespace rangebrep {
+namespace {
+
+using solid::FT;
+using solid::Kernel;
+using solid::NefSolid;
+using solid::Point3;
+using Plane3 = Kernel::Plane_3;
+
+FT Rational(const std::string& text) {
+  mpq_class q(text, 10);
+  q.canonicalize();
+  return FT(q);
+}
+
+// The world planes of a view's faces: its swept faces (seen) and its
+// support plane.
+struct ViewPlanes {
+  std::vector<Plane3> seen;
+  std::vector<Plane3> support;
+};
+
+ViewPlanes WorldPlanes(const BRep& brep, const SceneObjects& objects,
+                       const PosedView& pose) {
+  const Kernel::Aff_transformation_3 to_world(
+      pose.rotation(0, 0), pose.rotation(0, 1), pose.rotation(0, 2),
+      pose.translation.x(), pose.rotation(1, 0), pose.rotation(1, 1),
+      pose.rotation(1, 2), pose.translation.y(), pose.rotation(2, 0),
+      pose.rotation(2, 1), pose.rotation(2, 2), pose.translation.z());
+  ViewPlanes out;
+  for (size_t f = 0; f < brep.faces.size(); ++f) {
+    std::vector<Point3> corners;
+    for (int v : brep.faces[f].outer.vertices) {
+      const auto& e = brep.vertices[v].exact_cam;
+      corners.push_back(
+          to_world(Point3(Rational(e[0]), Rational(e[1]), Rational(e[2]))));
+    }
+    for (size_t k = 1; k + 1 < corners.size(); ++k) {
+      if (CGAL::collinear(corners[0], corners[k], corners[k + 1])) continue;
+      const Plane3 plane(corners[0], corners[k], corners[k + 1]);
+      if (static_cast<int>(f) == objects.support_face) {
+        out.support.push_back(plane);
+      } else if (objects.object_of_face[f] >= 0) {
+        out.seen.push_back(plane);
+      }
+      break;
+    }
+  }
+  return out;
+}
+
+bool OnAnyPlane(const std::vector<Plane3>& planes,
+                const std::vector<Point3>& points) {
+  for (const Plane3& plane : planes) {
+    bool on = true;
+    for (const Point3& p : points) on = on && plane.has_on(p);
+    if (on) return true;
+  }
+  return false;
+}
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+}  // namespace
+
+void FuseOptions::Check() const {
+  reconstruction.Check();
+  solid.Check();
+}
+
+PolygonMesh FusedSolid::Mesh() const {
+  PolygonMesh mesh;
+  mesh.vertices = vertices;
+  for (const FusedFace& face : faces) mesh.faces.push_back(face.vertices);
+  return mesh;
+}
+
+FusedSolid Fuse(const std::vector<PosedView>& views,
+                const FuseOptions& options) {
+  options.Check();
+  std::vector<ReconstructedView> reconstructed;
+  for (const PosedView& view : views) {
+    const auto start = std::chrono::steady_clock::now();
+    const DepthInput input = ReadDepthInput(view.depth_path);
+    const PointGrid grid = MakePointGrid(input.image, input.camera);
+    ReconstructedView out;
+    out.brep = Reconstruct(grid, options.reconstruction).exact.brep;
+    out.camera = grid.camera;
+    for (size_t i = 0; i < grid.point_cam.size(); ++i) {
+      if (grid.valid[i]) {
+        out.deepest_z = std::max(out.deepest_z, grid.point_cam[i].z());
+      }
+    }
+    out.pose = view;
+    out.pose.depth_path = input.depth_path;
+    out.milliseconds = MsSince(start);
+    reconstructed.push_back(std::move(out));
+  }
+  return FuseReconstructed(reconstructed, options.solid);
+}
+
+FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
+                             const ViewSolidOptions& options) {
+  options.Check();
+  if (views.empty()) throw std::invalid_argument("fuse: no views");
+  FusedSolid out;
+  std::vector<NefSolid> solids;
+  std::vector<ViewPlanes> planes;
+  for (const ReconstructedView& view : views) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::lock_guard<std::recursive_mutex> hold(geom::CgalLock());
+    ViewSolid report;
+    const NefSolid solid = solid::BuildViewNef(
+        view.brep, view.camera, view.deepest_z, options, &report);
+    const Eigen::Matrix3d& r = view.pose.rotation;
+    const Eigen::Vector3d& t = view.pose.translation;
+    solids.push_back(
+        solid.Transformed({r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2),
+                           r(2, 0), r(2, 1), r(2, 2)},
+                          {t.x(), t.y(), t.z()}));
+    planes.push_back(WorldPlanes(view.brep, report.objects, view.pose));
+    FusedView summary;
+    summary.depth_path = view.pose.depth_path;
+    summary.faces = static_cast<int>(view.brep.faces.size());
+    summary.objects = report.objects.objects;
+    summary.support = report.objects.support_face >= 0;
+    summary.volume = geom::RoundToNearest(solid.Volume());
+    summary.milliseconds = view.milliseconds + MsSince(start);
+    out.views.push_back(summary);
+  }
+  const std::lock_guard<std::recursive_mutex> hold(geom::CgalLock());
+  const auto start = std::chrono::steady_clock::now();
+  // Intersected in a balanced tree: each boolean costs with the size of its
+  // operands.
+  while (solids.size() > 1) {
+    std::vector<NefSolid> next;
+    for (size_t k = 0; k + 1 < solids.size(); k += 2) {
+      next.push_back(solids[k].Intersection(solids[k + 1]));
+    }
+    if (solids.size() % 2 == 1) next.push_back(solids.back());
+    solids = std::move(next);
+  }
+  const NefSolid& fused = solids[0];
+  const solid::Soup boundary = fused.Boundary();
+  for (const Point3& p : boundary.points) {
+    out.vertices.emplace_back(geom::RoundToNearest(p.x()),
+                              geom::RoundToNearest(p.y()),
+                              geom::RoundToNearest(p.z()));
+    out.exact_vertices.push_back({geom::ExactString(p.x()),
+                                  geom::ExactString(p.y()),
+                                  geom::ExactString(p.z())});
+  }
+  std::map<std::pair<int, int>, int> edge_of;
+  for (size_t f = 0; f < boundary.polygons.size(); ++f) {
+    const auto& polygon = boundary.polygons[f];
+    FusedFace face;
+    std::vector<Point3> corners;
+    for (std::size_t v : polygon) {
+      face.vertices.push_back(static_cast<int>(v));
+      corners.push_back(boundary.points[v]);
+    }
+    for (size_t k = 0; k < planes.size(); ++k) {
+      if (OnAnyPlane(planes[k].seen, corners)) {
+        face.seen_by.push_back(static_cast<int>(k));
+      }
+      if (OnAnyPlane(planes[k].support, corners)) {
+        face.support_of.push_back(static_cast<int>(k));
+      }
+    }
+    out.faces.push_back(face);
+    for (size_t k = 0; k < polygon.size(); ++k) {
+      const int a = static_cast<int>(polygon[k]);
+      const int b = static_cast<int>(polygon[(k + 1) % polygon.size()]);
+      const auto key = std::minmax(a, b);
+      auto [it, added] =
+          edge_of.emplace(key, static_cast<int>(out.edges.size()));
+      if (added) out.edges.push_back({key.first, key.second, {}, {}});
+      FusedEdge& edge = out.edges[it->second];
+      (a == edge.v0 ? edge.faces_left : edge.faces_right)
+          .push_back(static_cast<int>(f));
+    }
+  }
+  out.volume = geom::RoundToNearest(fused.Volume());
+  out.nef = fused.Text();
+  out.fuse_milliseconds = MsSince(start);
+  return out;
+}
+
+std::string FusedSolidToJson(const FusedSolid& solid, int indent) {
+  using Json = nlohmann::ordered_json;
+  Json j;
+  j["frame"] = "world";
+  j["volume"] = solid.volume;
+  Json vertices = Json::array();
+  for (size_t v = 0; v < solid.vertices.size(); ++v) {
+    const Eigen::Vector3d& p = solid.vertices[v];
+    vertices.push_back(
+        {{"xyz", {p.x(), p.y(), p.z()}}, {"exact", solid.exact_vertices[v]}});
+  }
+  j["vertices"] = std::move(vertices);
+  Json faces = Json::array();
+  for (const FusedFace& face : solid.faces) {
+    faces.push_back({{"loop", face.vertices},
+                     {"seen_by", face.seen_by},
+                     {"support_of", face.support_of}});
+  }
+  j["faces"] = std::move(faces);
+  Json edges = Json::array();
+  for (const FusedEdge& edge : solid.edges) {
+    edges.push_back({{"vertices", {edge.v0, edge.v1}},
+                     {"faces_left", edge.faces_left},
+                     {"faces_right", edge.faces_right}});
+  }
+  j["edges"] = std::move(edges);
+  Json views = Json::array();
+  for (const FusedView& view : solid.views) {
+    views.push_back({{"depth", view.depth_path},
+                     {"faces", view.faces},
+                     {"objects", view.objects},
+                     {"support", view.support},
+                     {"volume", view.volume},
+                     {"milliseconds", view.milliseconds}});
+  }
+  j["views"] = std::move(views);
+  return j.dump(indent) + "\n";
+}
+
+}  // namespace rangebrep
