@@ -24,7 +24,8 @@ run: build
 	@mkdir -p $(OUT)
 	$(CLI) synth data/demo.scene.json -o $(OUT)/demo
 	$(CLI) reconstruct $(OUT)/demo.depth.png -o $(OUT)/demo.off --json $(OUT)/demo.json --labels $(OUT)/demo.regions.png --debug $(OUT)/demo.debug
-	$(CLI) reconstruct $(OUT)/demo.depth.png -o $(OUT)/demo.ply
+	$(CLI) reconstruct $(OUT)/demo.depth.png -o $(OUT)/demo.ply --solid $(OUT)/demo.solid.off --nef $(OUT)/demo.solid.nef3
+	$(CLI) eval --solid $(OUT)/demo.solid.off $(OUT)/demo
 	$(CLI) eval $(OUT)/demo.off $(OUT)/demo > $(OUT)/demo.eval.json
 	@python3 -c "import json; r = json.load(open('$(OUT)/demo.eval.json')); h = r['hoover']; print('B-rep scored (rendered back, Hoover et al., tolerance 0.8): %d of %d true faces correct, %d over, %d under, %d missed, %d noise; mean angle %.2f deg; corners %d of %d within 3 px, mean error %.2f px' % (h['correct'], h['gt_regions'], h['over'], h['under'], h['missed'], h['noise'], h['angle_mean_deg'] or 0, r['corners_found'], r['gt_corners'], r['corner_err_mean_px'] or 0))" 2>/dev/null || echo "scores: $(OUT)/demo.eval.json"
 

@@ -154,6 +154,7 @@ TEST(ViewSolid, PinholeSolidHoldsEveryObject) {
   const ExactScene exact = MakeExactScene({back, front, l}, camera);
   const BRep brep = BuildBRep(exact.input).brep;
   ViewSolidOptions options;
+  options.jump_margin_px = 0.5;
   // The back box shows one face only, behind everything: by the support
   // rule it would be a wall the others stand against.
   options.find_support = false;
