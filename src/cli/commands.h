@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rangebrep/io.h"
+#include "rangebrep/mesh.h"
 #include "rangebrep/point_grid.h"
 #include "rangebrep/segment.h"
 
@@ -39,6 +40,11 @@ void CheckOutputFolder(const std::string& path);
 // Removes the files already written when a later output fails, so the
 // outputs of one run are all or nothing.
 void RemoveWritten(const std::vector<std::string>& written);
+// A polygon mesh to path, PLY if it ends in .ply, else OFF (whole or not at
+// all); and whether path ends in .off or .ply.
+void WriteMeshFile(const std::string& path, const PolygonMesh& mesh);
+bool IsMeshPath(const std::string& path);
+bool EndsWith(const std::string& s, const std::string& suffix);
 
 }  // namespace rangebrep::cli
 

@@ -53,4 +53,21 @@ void RemoveWritten(const std::vector<std::string>& written) {
   }
 }
 
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+bool IsMeshPath(const std::string& path) {
+  return EndsWith(path, ".off") || EndsWith(path, ".ply");
+}
+
+void WriteMeshFile(const std::string& path, const PolygonMesh& mesh) {
+  if (EndsWith(path, ".ply")) {
+    WritePly(path, mesh);
+  } else {
+    WriteOff(path, mesh);
+  }
+}
+
 }  // namespace rangebrep::cli

@@ -13,15 +13,6 @@
 #include "rangebrep/mesh.h"
 
 namespace rangebrep::cli {
-namespace {
-
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-}  // namespace
-
 void RegisterFuse(CLI::App& app) {
   struct Args {
     std::string poses;
@@ -58,8 +49,7 @@ void RegisterFuse(CLI::App& app) {
       throw std::invalid_argument(
           "fuse: give -o OUT.off|.ply, --nef or --json");
     }
-    if (!args->output.empty() && !EndsWith(args->output, ".off") &&
-        !EndsWith(args->output, ".ply")) {
+    if (!args->output.empty() && !IsMeshPath(args->output)) {
       throw std::invalid_argument("fuse: -o must end in .off or .ply");
     }
     args->options.solid.find_support = !args->no_support;
@@ -75,11 +65,7 @@ void RegisterFuse(CLI::App& app) {
     std::vector<std::string> written;
     try {
       if (!args->output.empty()) {
-        if (EndsWith(args->output, ".ply")) {
-          WritePly(args->output, solid.Mesh());
-        } else {
-          WriteOff(args->output, solid.Mesh());
-        }
+        WriteMeshFile(args->output, solid.Mesh());
         written.push_back(args->output);
       }
       if (!args->nef.empty()) {

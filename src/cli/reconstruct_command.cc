@@ -21,15 +21,6 @@
 #include "rangebrep/solid.h"
 
 namespace rangebrep::cli {
-namespace {
-
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-}  // namespace
-
 void RegisterReconstruct(CLI::App& app) {
   struct Args {
     std::string input;
@@ -90,8 +81,7 @@ void RegisterReconstruct(CLI::App& app) {
           "--solid");
     }
     for (const std::string* path : {&args->output, &args->solid}) {
-      if (!path->empty() && !EndsWith(*path, ".off") &&
-          !EndsWith(*path, ".ply")) {
+      if (!path->empty() && !IsMeshPath(*path)) {
         throw std::invalid_argument(
             "reconstruct: -o and --solid must end in .off or .ply");
       }
@@ -182,11 +172,7 @@ void RegisterReconstruct(CLI::App& app) {
         written.push_back(args->labels);
       }
       if (!args->solid.empty()) {
-        if (EndsWith(args->solid, ".ply")) {
-          WritePly(args->solid, solid.mesh);
-        } else {
-          WriteOff(args->solid, solid.mesh);
-        }
+        WriteMeshFile(args->solid, solid.mesh);
         written.push_back(args->solid);
       }
       if (!args->nef.empty()) {

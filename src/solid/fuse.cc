@@ -24,12 +24,6 @@ using solid::NefSolid;
 using solid::Point3;
 using Plane3 = Kernel::Plane_3;
 
-FT Rational(const std::string& text) {
-  mpq_class q(text, 10);
-  q.canonicalize();
-  return FT(q);
-}
-
 // The world planes of a view's faces: its swept faces (seen) and its
 // support plane.
 struct ViewPlanes {
@@ -48,9 +42,7 @@ ViewPlanes WorldPlanes(const BRep& brep, const SceneObjects& objects,
   for (size_t f = 0; f < brep.faces.size(); ++f) {
     std::vector<Point3> corners;
     for (int v : brep.faces[f].outer.vertices) {
-      const auto& e = brep.vertices[v].exact_cam;
-      corners.push_back(
-          to_world(Point3(Rational(e[0]), Rational(e[1]), Rational(e[2]))));
+      corners.push_back(to_world(solid::ExactPoint(brep.vertices[v])));
     }
     for (size_t k = 1; k + 1 < corners.size(); ++k) {
       if (CGAL::collinear(corners[0], corners[k], corners[k + 1])) continue;

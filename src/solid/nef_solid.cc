@@ -11,6 +11,7 @@
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/convert_nef_polyhedron_to_polygon_mesh.h>
+#include <gmpxx.h>
 
 #include <algorithm>
 #include <map>
@@ -278,6 +279,18 @@ std::string NefSolid::Text() const {
   Nef copy = impl_->nef;  // CGAL's writer takes a non-const one
   text << copy;
   return text.str();
+}
+
+FT RationalFromString(const std::string& text) {
+  mpq_class q(text, 10);
+  q.canonicalize();
+  return FT(q);
+}
+
+Point3 ExactPoint(const BRepVertex& vertex) {
+  return Point3(RationalFromString(vertex.exact_cam[0]),
+                RationalFromString(vertex.exact_cam[1]),
+                RationalFromString(vertex.exact_cam[2]));
 }
 
 PolygonMesh RoundedMesh(const Soup& soup) {

@@ -61,6 +61,11 @@ class NefSolid {
 NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
                       const ViewSolidOptions& options, ViewSolid* report);
 
+// The exact value of a rational "p/q" or "p" (as the B-rep writes them),
+// and a B-rep vertex's exact point.
+FT RationalFromString(const std::string& text);
+Point3 ExactPoint(const BRepVertex& vertex);
+
 // The soup with every point rounded once to the nearest double.
 PolygonMesh RoundedMesh(const Soup& soup);
 

@@ -31,12 +31,6 @@ using solid::Soup;
 using Mesh = CGAL::Surface_mesh<Point3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
-FT Rational(const std::string& text) {
-  mpq_class q(text, 10);
-  q.canonicalize();
-  return FT(q);
-}
-
 // The sweep of a set of front triangles (CCW seen from the sensor, i.e.
 // from outside) to the far plane: the triangles, their images on the far
 // plane reversed, and a wall (two triangles in the ray plane) on every
@@ -278,8 +272,7 @@ NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
   out.objects = FindSceneObjects(brep, camera, options);
   std::vector<Point3> points;
   for (const BRepVertex& v : brep.vertices) {
-    points.emplace_back(Rational(v.exact_cam[0]), Rational(v.exact_cam[1]),
-                        Rational(v.exact_cam[2]));
+    points.push_back(solid::ExactPoint(v));
   }
   // The front triangles of each object (faces with holes cut by the
   // B-rep's exact constrained triangulation; the mesh's vertices are the
