@@ -101,6 +101,7 @@ TEST(ViewSolid, BoxSeenStraightDownIsExactlyTheBox) {
   const BoxOnFloor scene;
   ViewSolidOptions options;
   options.jump_margin_px = 0.0;
+  options.keep_nef = true;
   const ViewSolid solid =
       BuildViewSolid(scene.brep, scene.camera, 130.0, options);
   // The top swept down the rays and cut by the floor: the box itself.
@@ -122,11 +123,13 @@ TEST(ViewSolid, BoxSeenStraightDownIsExactlyTheBox) {
   EXPECT_NE(solid.nef.find("Selective Nef Complex"), std::string::npos);
   // With no support plane the top is swept to the far bound.
   options.find_support = false;
+  options.keep_nef = false;
   options.far_z = 160.0;
   const ViewSolid swept =
       BuildViewSolid(scene.brep, scene.camera, 130.0, options);
   EXPECT_EQ(swept.volume,
             40.0 * 25.0 * 60.0 + (100.0 * 80.0 - 40.0 * 25.0) * 30.0);
+  EXPECT_TRUE(swept.nef.empty());  // not asked for
 }
 
 TEST(ViewSolid, JumpMarginWidensTheTopByHalfAPixelEachSide) {

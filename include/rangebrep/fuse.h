@@ -52,7 +52,7 @@ struct FusedSolid {
   std::vector<std::array<std::string, 3>> exact_vertices;  // rationals
   std::vector<FusedFace> faces;
   std::vector<FusedEdge> edges;
-  std::string nef;  // CGAL Nef_polyhedron_3 text, exact
+  std::string nef;  // CGAL Nef_polyhedron_3 text, exact (if keep_nef)
   double volume = 0.0;
   std::vector<FusedView> views;
   double fuse_milliseconds = 0.0;  // the intersections and the B-rep

@@ -36,6 +36,9 @@ struct ViewSolidOptions {
   // scenes 0.5 holds barely more of the objects (34 of 35 scenes at 0.99
   // against 33 of 34) at three times the cost (a Nef union per strip).
   double jump_margin_px = 0.0;
+  // Fill ViewSolid::nef (and FusedSolid::nef): writing the exact solid out
+  // costs about a fifth of building it.
+  bool keep_nef = false;
   void Check() const;  // throws std::invalid_argument naming the field
 };
 
@@ -55,7 +58,7 @@ struct ViewSolid {
   // frame; faces with holes are triangulated.
   PolygonMesh mesh;
   // The exact solid in CGAL's Nef_polyhedron_3 text format (exact
-  // rationals), for --nef.
+  // rationals), for --nef; empty unless options.keep_nef.
   std::string nef;
   SceneObjects objects;
   double far_z = 0.0;

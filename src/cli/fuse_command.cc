@@ -53,6 +53,7 @@ void RegisterFuse(CLI::App& app) {
       throw std::invalid_argument("fuse: -o must end in .off or .ply");
     }
     args->options.solid.find_support = !args->no_support;
+    args->options.solid.keep_nef = !args->nef.empty();
     args->options.Check();
     for (const std::string* path : {&args->output, &args->nef, &args->json}) {
       CheckOutputFolder(*path);

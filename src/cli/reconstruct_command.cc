@@ -94,6 +94,7 @@ void RegisterReconstruct(CLI::App& app) {
           "--solid");
     }
     args->solid_options.find_support = !args->no_support;
+    args->solid_options.keep_nef = !args->nef.empty();
     args->solid_options.Check();
     if (!(args->solid_options.far_z >= 0.0)) {
       throw std::invalid_argument("reconstruct: --far must be positive");

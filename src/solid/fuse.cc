@@ -194,7 +194,7 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
     }
   }
   out.volume = geom::RoundToNearest(fused.Volume());
-  out.nef = fused.Text();
+  if (options.keep_nef) out.nef = fused.Text();
   out.fuse_milliseconds = MsSince(start);
   return out;
 }

@@ -397,7 +397,7 @@ ViewSolid BuildViewSolid(const BRep& brep, const Camera& camera,
       solid::BuildViewNef(brep, camera, deepest_z, options, &out);
   out.mesh = solid::RoundedMesh(solid.Boundary());
   out.volume = geom::RoundToNearest(solid.Volume());
-  out.nef = solid.Text();
+  if (options.keep_nef) out.nef = solid.Text();
   return out;
 }
 
