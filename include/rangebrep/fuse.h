@@ -77,7 +77,8 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
                              const ViewSolidOptions& options = {});
 
 // The fused B-rep as JSON: vertices (xyz, exact), faces (loop, seen_by,
-// support_of), edges (vertices, faces on each side), views.
+// support_of), edges (vertices, faces on each side), views (depth file,
+// faces, objects, support found, milliseconds).
 std::string FusedSolidToJson(const FusedSolid& solid, int indent = 1);
 
 }  // namespace rangebrep

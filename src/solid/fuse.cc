@@ -137,7 +137,6 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
     summary.faces = static_cast<int>(view.brep.faces.size());
     summary.objects = report.objects.objects;
     summary.support = report.objects.support_face >= 0;
-    summary.volume = geom::RoundToNearest(solid.Volume());
     summary.milliseconds = view.milliseconds + MsSince(start);
     out.views.push_back(summary);
   }
@@ -193,7 +192,7 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
           .push_back(static_cast<int>(f));
     }
   }
-  out.volume = geom::RoundToNearest(fused.Volume());
+  out.volume = geom::RoundToNearest(solid::SoupVolume(boundary));
   if (options.keep_nef) out.nef = fused.Text();
   out.fuse_milliseconds = MsSince(start);
   return out;
@@ -231,7 +230,6 @@ std::string FusedSolidToJson(const FusedSolid& solid, int indent) {
                      {"faces", view.faces},
                      {"objects", view.objects},
                      {"support", view.support},
-                     {"volume", view.volume},
                      {"milliseconds", view.milliseconds}});
   }
   j["views"] = std::move(views);

@@ -293,6 +293,8 @@ Point3 ExactPoint(const BRepVertex& vertex) {
                 RationalFromString(vertex.exact_cam[2]));
 }
 
+FT SoupVolume(const Soup& soup) { return FT(SixVolume(soup) / 6); }
+
 PolygonMesh RoundedMesh(const Soup& soup) {
   PolygonMesh mesh;
   for (const Point3& p : soup.points) {

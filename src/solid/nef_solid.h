@@ -66,6 +66,10 @@ NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
 FT RationalFromString(const std::string& text);
 Point3 ExactPoint(const BRepVertex& vertex);
 
+// The volume a closed, outward soup bounds (exact; planar polygons, each a
+// simple loop): cheaper than NefSolid::Volume on a boundary at hand.
+FT SoupVolume(const Soup& soup);
+
 // The soup with every point rounded once to the nearest double.
 PolygonMesh RoundedMesh(const Soup& soup);
 

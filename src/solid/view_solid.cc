@@ -395,8 +395,9 @@ ViewSolid BuildViewSolid(const BRep& brep, const Camera& camera,
   ViewSolid out;
   const NefSolid solid =
       solid::BuildViewNef(brep, camera, deepest_z, options, &out);
-  out.mesh = solid::RoundedMesh(solid.Boundary());
-  out.volume = geom::RoundToNearest(solid.Volume());
+  const Soup boundary = solid.Boundary();
+  out.mesh = solid::RoundedMesh(boundary);
+  out.volume = geom::RoundToNearest(solid::SoupVolume(boundary));
   if (options.keep_nef) out.nef = solid.Text();
   return out;
 }
