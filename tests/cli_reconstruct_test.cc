@@ -15,6 +15,7 @@
 #include "rangebrep/io.h"
 #include "rangebrep/mesh.h"
 #include "rangebrep/render.h"
+#include "rangebrep/synth.h"
 #include "test_util.h"
 
 namespace rangebrep {
@@ -224,6 +225,18 @@ TEST(ReconstructCli, BadSolidOptionsExitTwoAndWriteNothing) {
   result = RunCli(input + " --solid " + Quote(dir / "solid.off") +
                   " --jump-margin -1");
   EXPECT_EQ(result.status, 2) << result.output;
+}
+
+TEST(EvalSolidCli, ASurfaceThatBoundsNoSolidIsRefusedNamingTheFiles) {
+  TempDir dir;
+  Polyhedron box = MakeBox({2, 2, 2}), beside = box;
+  for (auto& v : beside.vertices) v += Eigen::Vector3d(2, 2, 0);
+  WriteOff(dir / "edge.off", PolyhedraToMesh({box, beside}));  // one edge
+  WriteOff(dir / "box.off", PolyhedraToMesh({box}));
+  const auto result = RunCli("eval --solid " + Quote(dir / "edge.off") + " " +
+                             Quote(dir / "box.off"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("edge.off"), std::string::npos) << result.output;
 }
 
 TEST(FuseCli, FusesTheSharedViewsAndRefusesBadPoses) {

@@ -199,6 +199,12 @@ TEST(ScoreSolid, BoxAgainstItselfAndAgainstAHalf) {
   PolygonMesh open = mesh;
   open.faces.pop_back();
   EXPECT_FALSE(ScoreSolid(open, mesh).closed);
+  // Two boxes that touch at a corner (its vertex given twice) are scored
+  // as two solids; two that share an edge bound no solid and are refused.
+  const PolygonMesh corner = PolyhedraToMesh({box, Moved(box, {2, 2, 2})});
+  EXPECT_EQ(ScoreSolid(corner, corner).volume, 16.0);
+  const PolygonMesh edge = PolyhedraToMesh({box, Moved(box, {2, 2, 0})});
+  EXPECT_THROW(ScoreSolid(edge, mesh), std::invalid_argument);
 }
 
 }  // namespace

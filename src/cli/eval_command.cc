@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "rangebrep/errors.h"
 #include "rangebrep/eval.h"
 #include "rangebrep/mesh.h"
 #include "rangebrep/solid.h"
@@ -59,7 +60,15 @@ void RegisterEval(CLI::App& app) {
                                                                 ".gt.json") == 0
                                           ? t
                                           : t + ".gt.json");
-      const SolidScore score = ScoreSolid(ReadMesh(args->result), truth);
+      const PolygonMesh solid = ReadMesh(args->result);
+      SolidScore score;
+      try {
+        score = ScoreSolid(solid, truth);
+      } catch (const std::invalid_argument& e) {
+        // Which of the two bounds no solid is not told apart here.
+        throw InputError(args->result + " or " + t,
+                         std::string("cannot be scored: ") + e.what());
+      }
       std::printf(
           "{\"closed\": %s, \"volume\": %.17g, \"true_volume\": %.17g, "
           "\"common_volume\": %.17g, \"iou\": %.6f, \"contained\": "

@@ -308,7 +308,25 @@ PolygonMesh RoundedMesh(const Soup& soup) {
   return mesh;
 }
 
-Soup TriangleSoup(const PolygonMesh& mesh) {
+Soup TriangleSoup(const PolygonMesh& input) {
+  // Vertices at one position become one (a file may repeat them; Nef takes
+  // no mesh with two vertices at one point).
+  PolygonMesh mesh;
+  std::map<std::array<double, 3>, int> index_of;
+  std::vector<int> index(input.vertices.size());
+  for (size_t v = 0; v < input.vertices.size(); ++v) {
+    const Eigen::Vector3d& p = input.vertices[v];
+    const auto [it, added] =
+        index_of.emplace(std::array<double, 3>{p.x(), p.y(), p.z()},
+                         static_cast<int>(mesh.vertices.size()));
+    if (added) mesh.vertices.push_back(p);
+    index[v] = it->second;
+  }
+  for (const std::vector<int>& face : input.faces) {
+    std::vector<int> loop;
+    for (int v : face) loop.push_back(index[v]);
+    mesh.faces.push_back(loop);
+  }
   Soup soup;
   for (const Eigen::Vector3d& p : mesh.vertices) {
     soup.points.emplace_back(p.x(), p.y(), p.z());
