@@ -30,11 +30,7 @@ const std::vector<ReconstructedView>* Views() {
       ReconstructedView view;
       view.brep = Reconstruct(grid).exact.brep;
       view.camera = grid.camera;
-      for (size_t i = 0; i < grid.point_cam.size(); ++i) {
-        if (grid.valid[i]) {
-          view.deepest_z = std::max(view.deepest_z, grid.point_cam[i].z());
-        }
-      }
+      view.deepest_z = grid.DeepestZ();
       view.pose = pose;
       out->push_back(std::move(view));
     }

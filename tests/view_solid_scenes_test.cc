@@ -43,12 +43,8 @@ bool ScoreView(const std::string& prefix, SolidScore* score) {
   const DepthInput input = ReadDepthInput(prefix + ".depth.png");
   if (!InView(truth, input.camera)) return false;
   const PointGrid grid = MakePointGrid(input.image, input.camera);
-  double deepest = 0.0;
-  for (size_t i = 0; i < grid.point_cam.size(); ++i) {
-    if (grid.valid[i]) deepest = std::max(deepest, grid.point_cam[i].z());
-  }
-  const ViewSolid solid =
-      BuildViewSolid(Reconstruct(grid).exact.brep, grid.camera, deepest);
+  const ViewSolid solid = BuildViewSolid(Reconstruct(grid).exact.brep,
+                                         grid.camera, grid.DeepestZ());
   *score = ScoreSolid(solid.mesh, truth);
   EXPECT_TRUE(score->closed) << prefix;
   EXPECT_GT(solid.volume, 0.0) << prefix;  // outward

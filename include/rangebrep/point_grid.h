@@ -26,6 +26,8 @@ struct PointGrid {
 
   int Index(int u, int v) const { return v * width + u; }
   int CountValid() const;
+  // The largest depth of a valid point (0 if none).
+  double DeepestZ() const;
 };
 
 // Back-projects every usable pixel. Throws InputError (with an empty file

@@ -11,6 +11,14 @@ int PointGrid::CountValid() const {
   return static_cast<int>(std::count(valid.begin(), valid.end(), 1));
 }
 
+double PointGrid::DeepestZ() const {
+  double deepest = 0.0;
+  for (size_t i = 0; i < point_cam.size(); ++i) {
+    if (valid[i]) deepest = std::max(deepest, point_cam[i].z());
+  }
+  return deepest;
+}
+
 PointGrid MakePointGrid(const RangeImage& image, const Camera& camera) {
   if (image.width != camera.width || image.height != camera.height) {
     throw InputError("", "image is " + std::to_string(image.width) + "x" +

@@ -133,12 +133,9 @@ void RegisterReconstruct(CLI::App& app) {
     }
     ViewSolid solid;
     if (!args->solid.empty()) {
-      double deepest = 0.0;
-      for (size_t i = 0; i < grid.point_cam.size(); ++i) {
-        if (grid.valid[i]) deepest = std::max(deepest, grid.point_cam[i].z());
-      }
       try {
-        solid = BuildViewSolid(brep, grid.camera, deepest, args->solid_options);
+        solid = BuildViewSolid(brep, grid.camera, grid.DeepestZ(),
+                               args->solid_options);
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(depth_path + ": " + e.what());
       }

@@ -44,15 +44,12 @@ ViewPlanes WorldPlanes(const BRep& brep, const SceneObjects& objects,
     for (int v : brep.faces[f].outer.vertices) {
       corners.push_back(to_world(solid::ExactPoint(brep.vertices[v])));
     }
-    for (size_t k = 1; k + 1 < corners.size(); ++k) {
-      if (CGAL::collinear(corners[0], corners[k], corners[k + 1])) continue;
-      const Plane3 plane(corners[0], corners[k], corners[k + 1]);
-      if (static_cast<int>(f) == objects.support_face) {
-        out.support.push_back(plane);
-      } else if (objects.object_of_face[f] >= 0) {
-        out.seen.push_back(plane);
-      }
-      break;
+    Plane3 plane;
+    if (!solid::LoopPlane(corners, &plane)) continue;
+    if (static_cast<int>(f) == objects.support_face) {
+      out.support.push_back(plane);
+    } else if (objects.object_of_face[f] >= 0) {
+      out.seen.push_back(plane);
     }
   }
   return out;
@@ -99,11 +96,7 @@ FusedSolid Fuse(const std::vector<PosedView>& views,
     ReconstructedView out;
     out.brep = Reconstruct(grid, options.reconstruction).exact.brep;
     out.camera = grid.camera;
-    for (size_t i = 0; i < grid.point_cam.size(); ++i) {
-      if (grid.valid[i]) {
-        out.deepest_z = std::max(out.deepest_z, grid.point_cam[i].z());
-      }
-    }
+    out.deepest_z = grid.DeepestZ();
     out.pose = view;
     out.pose.depth_path = input.depth_path;
     out.milliseconds = MsSince(start);
@@ -154,10 +147,8 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
   }
   const NefSolid& fused = solids[0];
   const solid::Soup boundary = fused.Boundary();
+  out.vertices = solid::RoundedMesh(boundary).vertices;
   for (const Point3& p : boundary.points) {
-    out.vertices.emplace_back(geom::RoundToNearest(p.x()),
-                              geom::RoundToNearest(p.y()),
-                              geom::RoundToNearest(p.z()));
     out.exact_vertices.push_back({geom::ExactString(p.x()),
                                   geom::ExactString(p.y()),
                                   geom::ExactString(p.z())});

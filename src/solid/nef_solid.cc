@@ -281,6 +281,15 @@ std::string NefSolid::Text() const {
   return text.str();
 }
 
+bool LoopPlane(const std::vector<Point3>& corners, Kernel::Plane_3* plane) {
+  for (std::size_t k = 1; k + 1 < corners.size(); ++k) {
+    if (CGAL::collinear(corners[0], corners[k], corners[k + 1])) continue;
+    *plane = Kernel::Plane_3(corners[0], corners[k], corners[k + 1]);
+    return true;
+  }
+  return false;
+}
+
 FT RationalFromString(const std::string& text) {
   mpq_class q(text, 10);
   q.canonicalize();

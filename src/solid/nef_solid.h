@@ -61,6 +61,11 @@ class NefSolid {
 NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
                       const ViewSolidOptions& options, ViewSolid* report);
 
+// The plane through a planar loop's first corner and the first two after it
+// that are not collinear with it (oriented as the loop turns); false if all
+// corners are collinear.
+bool LoopPlane(const std::vector<Point3>& corners, Kernel::Plane_3* plane);
+
 // The exact value of a rational "p/q" or "p" (as the B-rep writes them),
 // and a B-rep vertex's exact point.
 FT RationalFromString(const std::string& text);

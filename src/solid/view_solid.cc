@@ -196,17 +196,10 @@ std::vector<Soup> JumpStrips(const BRep& brep,
     const BRepFace& face = brep.faces[f];
     const std::vector<int>& outer = face.outer.vertices;
     // The face's exact plane, through three of its corners.
+    std::vector<Point3> corners;
+    for (int v : outer) corners.push_back(points[v]);
     Kernel::Plane_3 plane;
-    bool found = false;
-    for (size_t k = 1; k + 1 < outer.size() && !found; ++k) {
-      found = !CGAL::collinear(points[outer[0]], points[outer[k]],
-                               points[outer[k + 1]]);
-      if (found) {
-        plane = Kernel::Plane_3(points[outer[0]], points[outer[k]],
-                                points[outer[k + 1]]);
-      }
-    }
-    if (!found) continue;
+    if (!solid::LoopPlane(corners, &plane)) continue;
     // The face lies left of its edges where its outer loop turns CCW in
     // (u, v).
     FT area(0);
@@ -353,16 +346,16 @@ NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
   NefSolid solid = NefSolid::UnionAll(parts);
   // The support plane closes the objects: keep what is on its outer side.
   if (out.objects.support_face >= 0) {
-    const BRepLoop& loop = brep.faces[out.objects.support_face].outer;
     // The plane's outward normal from three of its exact vertices, turned
     // to face the sensor.
-    const Point3& a = points[loop.vertices[0]];
-    Kernel::Vector_3 n(0, 0, 0);
-    for (size_t k = 1; k + 1 < loop.vertices.size() && n == CGAL::NULL_VECTOR;
-         ++k) {
-      n = CGAL::cross_product(points[loop.vertices[k]] - a,
-                              points[loop.vertices[k + 1]] - a);
+    std::vector<Point3> corners;
+    for (int v : brep.faces[out.objects.support_face].outer.vertices) {
+      corners.push_back(points[v]);
     }
+    Kernel::Plane_3 plane;
+    solid::LoopPlane(corners, &plane);  // a B-rep face is never degenerate
+    const Point3& a = corners[0];
+    Kernel::Vector_3 n = plane.orthogonal_vector();
     const Kernel::Vector_3 to_sensor =
         camera.IsPinhole() ? Point3(0, 0, 0) - a : Kernel::Vector_3(0, 0, -1);
     if (n * to_sensor < 0) n = -n;
