@@ -8,6 +8,7 @@
 #include "grid_fixture.h"
 #include "rangebrep/exact_stage.h"
 #include "rangebrep/fuse.h"
+#include "rangebrep/solid.h"
 
 namespace rangebrep {
 namespace {
@@ -20,13 +21,15 @@ Polyhedron Moved(Polyhedron p, const Eigen::Vector3d& t) {
   return p;
 }
 
-// World frame: z up; a 50 x 50 x 40 box. Eight pinhole cameras, 260 above
-// its top or below its bottom, over points 60 off its centre along both
-// axes, look straight down or up: each sees three faces, every face is
-// seen by four. Poses are exact (signed permutations), so every view's
-// planes are the same exact planes in the world frame. (No floor: its
-// outline, hidden by the box, is fitted to pixels and not exact.)
-std::vector<ReconstructedView> BoxFromEightCorners(const Polyhedron& box) {
+// World frame: z up; an object with integer vertices between z = 0 and 40
+// about (cx, cy). Eight pinhole cameras, 260 below it or 300 above, over
+// points 60 off (cx, cy) along both axes, look straight down or up: a box
+// shows each one three faces and each face is seen by four. Poses are exact
+// (signed permutations), so every view's planes are the same exact planes
+// in the world frame. (No floor: its outline, hidden by the object, is
+// fitted to pixels and not exact.)
+std::vector<ReconstructedView> FromEightCorners(const Polyhedron& object,
+                                                const Eigen::Vector2d& centre) {
   const Camera camera = PinholeCamera(480, 400, 500.0);
   std::vector<ReconstructedView> views;
   for (int below = 0; below < 2; ++below) {
@@ -39,12 +42,12 @@ std::vector<ReconstructedView> BoxFromEightCorners(const Polyhedron& box) {
     for (const Eigen::Vector2d offset :
          {Eigen::Vector2d(60, 60), Eigen::Vector2d(-60, 60),
           Eigen::Vector2d(-60, -60), Eigen::Vector2d(60, -60)}) {
-      const Eigen::Vector3d eye(25 + offset.x(), 25 + offset.y(),
-                                below ? -260 : 300);
+      const Eigen::Vector3d eye(centre.x() + offset.x(),
+                                centre.y() + offset.y(), below ? -260 : 300);
       // X_cam = R^T (X_world - eye), exact for integer coordinates.
-      const Polyhedron box_cam = TransformPolyhedron(
-          box, rotation.transpose(), -rotation.transpose() * eye);
-      const auto scene = MakeExactScene({box_cam}, camera);
+      const Polyhedron object_cam = TransformPolyhedron(
+          object, rotation.transpose(), -rotation.transpose() * eye);
+      const auto scene = MakeExactScene({object_cam}, camera);
       ReconstructedView view;
       view.brep = BuildBRep(scene.input).brep;
       view.camera = camera;
@@ -59,7 +62,7 @@ std::vector<ReconstructedView> BoxFromEightCorners(const Polyhedron& box) {
 
 TEST(Fuse, BoxFromEightViewsIsExactlyTheBox) {
   const Polyhedron box = Moved(MakeBox({50, 50, 40}), {25, 25, 20});
-  const std::vector<ReconstructedView> views = BoxFromEightCorners(box);
+  const std::vector<ReconstructedView> views = FromEightCorners(box, {25, 25});
   for (const ReconstructedView& view : views) {
     ASSERT_EQ(view.brep.faces.size(), 3u);
   }
@@ -88,6 +91,48 @@ TEST(Fuse, BoxFromEightViewsIsExactlyTheBox) {
     EXPECT_EQ(edge.faces_right.size(), 1u);
   }
   EXPECT_EQ(fused.edges.size(), 12u);
+}
+
+// The exact corners of a fused solid, and the integer vertices of a
+// polyhedron written as the exact stage writes them.
+std::set<std::array<std::string, 3>> ExactCorners(const FusedSolid& fused) {
+  return {fused.exact_vertices.begin(), fused.exact_vertices.end()};
+}
+std::set<std::array<std::string, 3>> IntegerCorners(const Polyhedron& p) {
+  std::set<std::array<std::string, 3>> out;
+  for (const Eigen::Vector3d& v : p.vertices) {
+    out.insert({std::to_string(static_cast<int>(v.x())),
+                std::to_string(static_cast<int>(v.y())),
+                std::to_string(static_cast<int>(v.z()))});
+  }
+  return out;
+}
+
+// An L prism (a reflex vertical edge: no single view carves its notch out)
+// from the same eight views: exactly the L prism, its 12 corners, 8 faces
+// and 18 edges.
+TEST(Fuse, LPrismFromEightViewsIsExactlyTheLPrism) {
+  const Polyhedron l_prism =
+      MakePrism({{0, 0}, {60, 0}, {60, 20}, {20, 20}, {20, 50}, {0, 50}}, 40.0);
+  const std::vector<ReconstructedView> views =
+      FromEightCorners(l_prism, {30, 25});
+  // Each view's solid holds the whole L: where a view's top face ends at
+  // its corner, no sliver of it is cut off (a small arrangement cell all of
+  // whose pixels are the face's is the face's).
+  for (const ReconstructedView& view : views) {
+    const Eigen::Matrix3d& r = view.pose.rotation;
+    const Polyhedron l_cam = TransformPolyhedron(
+        l_prism, r.transpose(), -r.transpose() * view.pose.translation);
+    const ViewSolid solid =
+        BuildViewSolid(view.brep, view.camera, view.deepest_z);
+    EXPECT_EQ(ScoreSolid(solid.mesh, PolyhedraToMesh({l_cam})).contained, 1.0);
+  }
+  const FusedSolid fused = FuseReconstructed(views);
+  EXPECT_EQ(fused.volume, (60.0 * 20.0 + 20.0 * 30.0) * 40.0);
+  EXPECT_EQ(ExactCorners(fused), IntegerCorners(l_prism));
+  EXPECT_EQ(fused.faces.size(), 8u);
+  EXPECT_EQ(fused.edges.size(), 18u);
+  for (const FusedFace& face : fused.faces) EXPECT_FALSE(face.seen_by.empty());
 }
 
 }  // namespace

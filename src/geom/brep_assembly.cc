@@ -233,6 +233,13 @@ class Assembler {
       }
       brep.faces.push_back(std::move(out));
     }
+    // A roof line's edge that only one face runs along is where that face
+    // ends (the other face stops short of it): a jump.
+    for (BRepEdge& edge : brep.edges) {
+      const bool roof = edge.kind == EdgeKind::kConvexRoof ||
+                        edge.kind == EdgeKind::kConcaveRoof;
+      if (roof && edge.face_right < 0) edge.kind = EdgeKind::kJump;
+    }
     return brep;
   }
 

@@ -447,6 +447,7 @@ bool ArrangeIn(const ExactStageInput& input, int face,
   std::vector<int> other_counts(max_label + 1, 0);
   out->cells = 0;
   std::map<Arrangement::Face_handle, std::pair<int, int>> pixel_counts;
+  std::vector<Arrangement::Face_handle> all_own;  // small, only own pixels
   for (auto cell = arr.faces_begin(); cell != arr.faces_end(); ++cell) {
     if (cell->is_unbounded()) {
       cell->set_data(0);
@@ -458,6 +459,7 @@ bool ArrangeIn(const ExactStageInput& input, int face,
     if (count.total > 0) pixel_counts[cell] = {count.own, count.total};
     if (count.total < options.min_cell_pixels) {
       cell->set_data(-1);
+      if (count.total > 0 && count.own == count.total) all_own.push_back(cell);
     } else {
       const bool own = count.own >= options.min_cell_share * count.total &&
                        count.own >= count.most_other;
@@ -495,6 +497,12 @@ bool ArrangeIn(const ExactStageInput& input, int face,
       }
     }
     if (opposite) cell->set_data(0);
+  }
+  // A small cell on the face's side of its lines whose every pixel is the
+  // face's is the face's: a corner where a jump line meets a roof line is
+  // otherwise cut off by a chord of some other line passing near it.
+  for (const Arrangement::Face_handle cell : all_own) {
+    if (cell->data() == -1) cell->set_data(1);
   }
   DecideSmallCells(&arr);
   // A kept cell across a roof line where the face on the other side keeps
