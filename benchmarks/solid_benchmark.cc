@@ -31,6 +31,7 @@ const std::vector<ReconstructedView>* Views() {
       view.brep = Reconstruct(grid).exact.brep;
       view.camera = grid.camera;
       view.deepest_z = grid.DeepestZ();
+      view.measured = grid;
       view.pose = pose;
       out->push_back(std::move(view));
     }
@@ -48,19 +49,27 @@ void BM_ViewSolid(benchmark::State& state) {
   }
   const ReconstructedView& view = (*views)[0];
   for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        BuildViewSolid(view.brep, view.camera, view.deepest_z));
+    benchmark::DoNotOptimize(BuildViewSolid(view.brep, view.measured));
   }
 }
 
-// Six views' solids and their intersection, from their B-reps.
+// Six views' solids and their intersection, from their B-reps; the
+// argument is unexplained_min_pixels (0: the pixels the B-reps leave
+// unexplained are not swept).
 void BM_FuseReconstructed(benchmark::State& state) {
   const auto* views = Views();
   if (views == nullptr) {
     state.SkipWithError("../shared/multiview is absent");
     return;
   }
-  for (auto _ : state) benchmark::DoNotOptimize(FuseReconstructed(*views));
+  ViewSolidOptions options;
+  options.sweep_unexplained = state.range(0) != 0;
+  if (state.range(0) > 0) {
+    options.unexplained_min_pixels = static_cast<int>(state.range(0));
+  }
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(FuseReconstructed(*views, options));
+  }
 }
 
 // The whole job of `rangebrep fuse`: read, reconstruct, solids, intersect.
@@ -74,7 +83,13 @@ void BM_Fuse(benchmark::State& state) {
 }
 
 BENCHMARK(BM_ViewSolid)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FuseReconstructed)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_FuseReconstructed)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->Arg(0)
+    ->Arg(6)
+    ->Arg(12)
+    ->Arg(20);
 BENCHMARK(BM_Fuse)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace

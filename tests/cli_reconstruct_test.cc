@@ -188,7 +188,7 @@ TEST(ReconstructCli, SolidOfTheViewIsClosedAndHoldsTheBox) {
       RunCli("reconstruct " + Quote(prefix + ".depth.png") + " --solid " +
              Quote(dir / "solid.ply") + " --nef " + Quote(dir / "solid.nef3"));
   ASSERT_EQ(result.status, 0) << result.output;
-  EXPECT_NE(result.output.find("solid of 1 object(s), 3 faces swept"),
+  EXPECT_NE(result.output.find("solid of 1 object(s), 3 faces and "),
             std::string::npos)
       << result.output;
   EXPECT_NE(ReadText(dir / "solid.nef3").find("Selective Nef Complex"),
@@ -225,6 +225,14 @@ TEST(ReconstructCli, BadSolidOptionsExitTwoAndWriteNothing) {
   result = RunCli(input + " --solid " + Quote(dir / "solid.off") +
                   " --jump-margin -1");
   EXPECT_EQ(result.status, 2) << result.output;
+  result = RunCli(input + " --solid " + Quote(dir / "solid.off") +
+                  " --unexplained-min-pixels -3");
+  EXPECT_EQ(result.status, 2) << result.output;
+  result = RunCli(input + " -o " + Quote(dir / "out.off") +
+                  " --unexplained-min-pixels 3");  // needs --solid
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "solid.off"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.off"));
 }
 
 TEST(EvalSolidCli, ASurfaceThatBoundsNoSolidIsRefusedNamingTheFiles) {

@@ -3,11 +3,13 @@
 // containment of the true objects where it is not.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "exact_fixture.h"
 #include "grid_fixture.h"
 #include "rangebrep/exact_stage.h"
+#include "rangebrep/point_grid.h"
 #include "rangebrep/solid.h"
 
 namespace rangebrep {
@@ -172,6 +174,61 @@ TEST(ViewSolid, PinholeSolidHoldsEveryObject) {
   // Not exactly 1: the strips leave the corners' squares beyond two jump
   // edges out.
   EXPECT_GT(score.contained, 1.0 - 1e-5);
+}
+
+// The measured points of BoxOnFloor's view: the box's top at z = 100, the
+// floor at 130, and a small object the B-rep lost (pixels u 10..15, v
+// 10..13: x in [-45, -42], y in [-35, -33]) at z = 115. Each face's noise
+// is rms; the points are off their planes by up to 0.8 rms.
+PointGrid MeasuredBoxOnFloor(const BoxOnFloor& scene, double rms) {
+  PointGrid grid;
+  grid.camera = scene.camera;
+  grid.width = scene.camera.width;
+  grid.height = scene.camera.height;
+  for (int v = 0; v < grid.height; ++v) {
+    for (int u = 0; u < grid.width; ++u) {
+      const double x = (u - scene.camera.cx) * scene.camera.pixel_size;
+      const double y = (v - scene.camera.cy) * scene.camera.pixel_size;
+      double z = std::abs(x) < 20 && y > -10 && y < 15 ? 100 : 130;
+      if (u >= 10 && u <= 15 && v >= 10 && v <= 13) z = 115;
+      z += 0.8 * rms * ((u + v) % 3 - 1);
+      grid.point_cam.push_back({x, y, z});
+      grid.valid.push_back(1);
+    }
+  }
+  return grid;
+}
+
+TEST(ViewSolid, MeasuredPointsNoFaceExplainsAreSweptToo) {
+  BoxOnFloor scene;
+  for (BRepFace& face : scene.brep.faces) face.rms_residual = 0.5;
+  const PointGrid measured = MeasuredBoxOnFloor(scene, 0.5);
+  const ViewSolid solid = BuildViewSolid(scene.brep, measured);
+  // The lost object is one patch: its pixels' squares widened by an eighth
+  // of a pixel, from 3 rms before its nearest point (115 - 0.4, on a 1/1024
+  // grid towards the sensor) down to the floor. Noise within 3 rms of the
+  // faces is not a patch.
+  EXPECT_EQ(solid.unexplained_patches, 1);
+  EXPECT_EQ(solid.unexplained_pixels, 24);
+  const double front_z = std::floor(113.1 * 1024) / 1024;
+  EXPECT_EQ(solid.volume,
+            30000.0 + (6.25 * 0.5) * (4.25 * 0.5) * (130 - front_z));
+  const Polyhedron lost = Moved(MakeBox({3, 2, 15}), {-43.5, -34, 122.5});
+  const SolidScore score = ScoreSolid(solid.mesh, PolyhedraToMesh({lost}));
+  EXPECT_TRUE(score.closed);
+  EXPECT_EQ(score.contained, 1.0);
+  // Off, or from the B-rep alone: the box only.
+  ViewSolidOptions off;
+  off.sweep_unexplained = false;
+  EXPECT_EQ(BuildViewSolid(scene.brep, measured, off).volume, 30000.0);
+  EXPECT_EQ(BuildViewSolid(scene.brep, scene.camera, 130.0).volume, 30000.0);
+  // Groups smaller than unexplained_min_pixels are left.
+  ViewSolidOptions larger;
+  larger.unexplained_min_pixels = 25;
+  EXPECT_EQ(BuildViewSolid(scene.brep, measured, larger).unexplained_patches,
+            0);
+  larger.unexplained_min_pixels = 0;
+  EXPECT_THROW(larger.Check(), std::invalid_argument);
 }
 
 TEST(ViewSolid, FarBoundBeforeAVertexIsRefused) {

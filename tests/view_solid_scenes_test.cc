@@ -43,8 +43,7 @@ bool ScoreView(const std::string& prefix, SolidScore* score) {
   const DepthInput input = ReadDepthInput(prefix + ".depth.png");
   if (!InView(truth, input.camera)) return false;
   const PointGrid grid = MakePointGrid(input.image, input.camera);
-  const ViewSolid solid = BuildViewSolid(Reconstruct(grid).exact.brep,
-                                         grid.camera, grid.DeepestZ());
+  const ViewSolid solid = BuildViewSolid(Reconstruct(grid).exact.brep, grid);
   *score = ScoreSolid(solid.mesh, truth);
   EXPECT_TRUE(score->closed) << prefix;
   EXPECT_GT(solid.volume, 0.0) << prefix;  // outward

@@ -56,6 +56,9 @@ struct BRepFace {
   double d = 0.0;
   int region_label = 0;  // the segmentation region it comes from
   int pixel_count = 0;   // pixels of that region
+  // RMS distance of the region's points from the fitted plane (0 for an
+  // exact input): the face's noise.
+  double rms_residual = 0.0;
   BRepLoop outer;
   std::vector<BRepLoop> holes;
 };

@@ -65,11 +65,14 @@ FusedSolid Fuse(const std::vector<PosedView>& views,
                 const FuseOptions& options = {});
 
 // The same from views already reconstructed: each one's B-rep, camera,
-// deepest measured depth and pose (depth_path only names it).
+// deepest measured depth and pose (depth_path only names it), and its
+// measured points where at hand (the pixels the B-rep leaves unexplained
+// are swept too: ViewSolidOptions::sweep_unexplained).
 struct ReconstructedView {
   BRep brep;
   Camera camera;
   double deepest_z = 0.0;
+  PointGrid measured;  // empty (width 0): none
   PosedView pose;
   double milliseconds = 0.0;  // its reconstruction, for the report
 };

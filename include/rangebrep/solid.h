@@ -12,6 +12,7 @@
 #include "rangebrep/brep.h"
 #include "rangebrep/camera.h"
 #include "rangebrep/mesh.h"
+#include "rangebrep/point_grid.h"
 
 namespace rangebrep {
 
@@ -36,6 +37,20 @@ struct ViewSolidOptions {
   // scenes 0.5 holds barely more of the objects (34 of 35 scenes at 0.99
   // against 33 of 34) at three times the cost (a Nef union per strip).
   double jump_margin_px = 0.0;
+  // Measured pixels the B-rep does not explain (no face covers them and
+  // they are off the support plane, or they lie in front of their face by
+  // more than unexplained_sigmas times its noise) are swept too, in
+  // 8-connected groups of at least unexplained_min_pixels, from just in
+  // front of their nearest point: the solid then holds what the
+  // segmentation lost (a face seen nearly edge-on keeps few pixels). Only
+  // where the measured points are given (BuildViewSolid with a PointGrid).
+  // On 20 random multi-view scenes the fused solids held at least 0.996 of
+  // their objects with groups of 6, 12 or 20 pixels (0.960 without);
+  // smaller groups cost more: the six views of ../shared/multiview/mv_box
+  // have 13 patches at 6, 4 at 12, none at 20.
+  bool sweep_unexplained = true;
+  int unexplained_min_pixels = 12;
+  double unexplained_sigmas = 3.0;
   // Fill ViewSolid::nef (and FusedSolid::nef): writing the exact solid out
   // costs about a fifth of building it.
   bool keep_nef = false;
@@ -69,6 +84,10 @@ struct ViewSolid {
   // overlap) and were built as the union of one prism per face.
   int objects_by_prisms = 0;
   int jump_strips = 0;  // strips swept beyond jump edges (jump_margin_px)
+  // Convex patches of unexplained pixels swept (sweep_unexplained), and
+  // the pixels of their groups.
+  int unexplained_patches = 0;
+  int unexplained_pixels = 0;
 };
 
 // The closed solid of space that is either an object or hidden behind it
@@ -80,6 +99,10 @@ struct ViewSolid {
 // every swept vertex.
 ViewSolid BuildViewSolid(const BRep& brep, const Camera& camera,
                          double deepest_z,
+                         const ViewSolidOptions& options = {});
+// The same for the B-rep reconstructed from these measured points (its
+// camera, deepest depth, and the pixels the B-rep leaves unexplained).
+ViewSolid BuildViewSolid(const BRep& brep, const PointGrid& measured,
                          const ViewSolidOptions& options = {});
 
 // A solid scored against the true object (both closed, outward meshes in

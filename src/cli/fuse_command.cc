@@ -21,6 +21,7 @@ void RegisterFuse(CLI::App& app) {
     std::string json;
     FuseOptions options;
     bool no_support = false;
+    int unexplained_min_pixels = ViewSolidOptions().unexplained_min_pixels;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -44,6 +45,11 @@ void RegisterFuse(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--no-support", args->no_support,
                 "no support plane (floor) closes the views' solids");
+  sub->add_option("--unexplained-min-pixels", args->unexplained_min_pixels,
+                  "sweep measured pixels no face explains, in groups of at "
+                  "least this many (0: not at all)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   sub->callback([args] {
     if (args->output.empty() && args->nef.empty() && args->json.empty()) {
       throw std::invalid_argument(
@@ -53,6 +59,10 @@ void RegisterFuse(CLI::App& app) {
       throw std::invalid_argument("fuse: -o must end in .off or .ply");
     }
     args->options.solid.find_support = !args->no_support;
+    args->options.solid.sweep_unexplained = args->unexplained_min_pixels > 0;
+    if (args->unexplained_min_pixels > 0) {
+      args->options.solid.unexplained_min_pixels = args->unexplained_min_pixels;
+    }
     args->options.solid.keep_nef = !args->nef.empty();
     args->options.Check();
     for (const std::string* path : {&args->output, &args->nef, &args->json}) {

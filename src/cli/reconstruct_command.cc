@@ -35,6 +35,7 @@ void RegisterReconstruct(CLI::App& app) {
     std::string nef;
     ViewSolidOptions solid_options;
     bool no_support = false;
+    int unexplained_min_pixels = ViewSolidOptions().unexplained_min_pixels;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -72,6 +73,11 @@ void RegisterReconstruct(CLI::App& app) {
   sub->add_flag("--no-support", args->no_support,
                 "with --solid: sweep every face; no support plane (floor, "
                 "table) closes the objects");
+  sub->add_option("--unexplained-min-pixels", args->unexplained_min_pixels,
+                  "with --solid: sweep measured pixels no face explains, in "
+                  "groups of at least this many (0: not at all)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   sub->callback([args, sub] {
     args->read.Check();
     if (args->output.empty() && args->json.empty() &&
@@ -88,12 +94,17 @@ void RegisterReconstruct(CLI::App& app) {
     }
     if (args->solid.empty() &&
         (!args->nef.empty() || args->solid_options.far_z != 0.0 ||
-         args->no_support || sub->count("--jump-margin") > 0)) {
+         args->no_support || sub->count("--jump-margin") > 0 ||
+         sub->count("--unexplained-min-pixels") > 0)) {
       throw std::invalid_argument(
-          "reconstruct: --nef, --far, --jump-margin and --no-support need "
-          "--solid");
+          "reconstruct: --nef, --far, --jump-margin, --no-support and "
+          "--unexplained-min-pixels need --solid");
     }
     args->solid_options.find_support = !args->no_support;
+    args->solid_options.sweep_unexplained = args->unexplained_min_pixels > 0;
+    if (args->unexplained_min_pixels > 0) {
+      args->solid_options.unexplained_min_pixels = args->unexplained_min_pixels;
+    }
     args->solid_options.keep_nef = !args->nef.empty();
     args->solid_options.Check();
     if (!(args->solid_options.far_z >= 0.0)) {
@@ -134,8 +145,7 @@ void RegisterReconstruct(CLI::App& app) {
     ViewSolid solid;
     if (!args->solid.empty()) {
       try {
-        solid = BuildViewSolid(brep, grid.camera, grid.DeepestZ(),
-                               args->solid_options);
+        solid = BuildViewSolid(brep, grid, args->solid_options);
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(depth_path + ": " + e.what());
       }
@@ -192,10 +202,10 @@ void RegisterReconstruct(CLI::App& app) {
         result.exact.milliseconds);
     if (!args->solid.empty()) {
       std::printf(
-          "%s: solid of %d object(s), %d faces swept to z = %.6g%s; volume "
-          "%.6g\n",
+          "%s: solid of %d object(s), %d faces and %d patches of %d "
+          "unexplained pixels swept to z = %.6g%s; volume %.6g\n",
           depth_path.c_str(), solid.objects.objects, solid.swept_faces,
-          solid.far_z,
+          solid.unexplained_patches, solid.unexplained_pixels, solid.far_z,
           solid.objects.support_face >= 0 ? ", closed by the support plane"
                                           : "",
           solid.volume);

@@ -199,6 +199,7 @@ class Assembler {
       out.d = CGAL::to_double(plane.d) / n.norm();
       out.region_label = in.label;
       out.pixel_count = in.pixel_count;
+      out.rms_residual = in.rms_residual;
       for (size_t l = 0; l < face.loops.size(); ++l) {
         const IdLoop& ids = face.loops[l];
         BRepLoop loop;

@@ -97,6 +97,7 @@ FusedSolid Fuse(const std::vector<PosedView>& views,
     out.brep = Reconstruct(grid, options.reconstruction).exact.brep;
     out.camera = grid.camera;
     out.deepest_z = grid.DeepestZ();
+    out.measured = grid;
     out.pose = view;
     out.pose.depth_path = input.depth_path;
     out.milliseconds = MsSince(start);
@@ -117,7 +118,8 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
     const std::lock_guard<std::recursive_mutex> hold(geom::CgalLock());
     ViewSolid report;
     const NefSolid solid = solid::BuildViewNef(
-        view.brep, view.camera, view.deepest_z, options, &report);
+        view.brep, view.camera, view.deepest_z, options, &report,
+        view.measured.width > 0 ? &view.measured : nullptr);
     const Eigen::Matrix3d& r = view.pose.rotation;
     const Eigen::Vector3d& t = view.pose.translation;
     solids.push_back(

@@ -221,6 +221,22 @@ NefSolid NefSolid::Difference(const NefSolid& other) const {
 
 bool NefSolid::IsEmpty() const { return impl_->nef.is_empty(); }
 
+bool NefSolid::Bounds(Point3* lo, Point3* hi) const {
+  bool any = false;
+  for (auto v = impl_->nef.vertices_begin(); v != impl_->nef.vertices_end();
+       ++v) {
+    const Point3& p = v->point();
+    *lo = any ? Point3(CGAL::min(lo->x(), p.x()), CGAL::min(lo->y(), p.y()),
+                       CGAL::min(lo->z(), p.z()))
+              : p;
+    *hi = any ? Point3(CGAL::max(hi->x(), p.x()), CGAL::max(hi->y(), p.y()),
+                       CGAL::max(hi->z(), p.z()))
+              : p;
+    any = true;
+  }
+  return any;
+}
+
 NefSolid NefSolid::Transformed(const std::array<double, 9>& r,
                                const std::array<double, 3>& t) const {
   if (IsEmpty()) return *this;

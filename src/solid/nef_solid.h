@@ -41,6 +41,8 @@ class NefSolid {
   NefSolid Intersection(const NefSolid& other) const;
   NefSolid Difference(const NefSolid& other) const;
   bool IsEmpty() const;
+  // The axis-aligned box of its vertices; false if it has none.
+  bool Bounds(Point3* lo, Point3* hi) const;
   // The image under X' = R X + t (R row-major, exact values of the
   // doubles): any invertible affine map keeps planes planes, exactly.
   NefSolid Transformed(const std::array<double, 9>& rotation,
@@ -57,9 +59,24 @@ class NefSolid {
   std::shared_ptr<const Impl> impl_;
 };
 
-// BuildViewSolid's exact solid (ViewSolid's other fields in report).
+// A support plane: a point of it and its normal towards the objects.
+struct SupportPlane {
+  Point3 point;
+  Kernel::Vector_3 outward;
+};
+
+// The part of the solid on the outer side of each support plane. (One
+// clip of the views' intersection by all their planes is the same solid as
+// each view's clipped by its own, but costs twice as much: the unclipped
+// solids' intersection reaches far below the floor.)
+NefSolid ClipToSupports(const NefSolid& solid,
+                        const std::vector<SupportPlane>& supports);
+
+// BuildViewSolid's exact solid (ViewSolid's other fields in report);
+// measured may be null (no unexplained pixels swept).
 NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
-                      const ViewSolidOptions& options, ViewSolid* report);
+                      const ViewSolidOptions& options, ViewSolid* report,
+                      const PointGrid* measured = nullptr);
 
 // The plane through a planar loop's first corner and the first two after it
 // that are not collinear with it (oriented as the loop turns); false if all

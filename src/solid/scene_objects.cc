@@ -23,6 +23,10 @@ void ViewSolidOptions::Check() const {
   if (!(jump_margin_px >= 0.0 && jump_margin_px <= 10.0)) {
     fail("jump_margin_px must be in [0, 10]");
   }
+  if (unexplained_min_pixels < 1) fail("unexplained_min_pixels must be >= 1");
+  if (!(unexplained_sigmas >= 0.0) || !std::isfinite(unexplained_sigmas)) {
+    fail("unexplained_sigmas must be >= 0");
+  }
 }
 
 namespace {

@@ -19,6 +19,7 @@
 #include "geom/exact_geometry.h"
 #include "rangebrep/solid.h"
 #include "solid/nef_solid.h"
+#include "solid/unexplained.h"
 
 namespace rangebrep {
 namespace {
@@ -257,7 +258,8 @@ std::vector<Soup> JumpStrips(const BRep& brep,
 namespace solid {
 
 NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
-                      const ViewSolidOptions& options, ViewSolid* report) {
+                      const ViewSolidOptions& options, ViewSolid* report,
+                      const PointGrid* measured) {
   options.Check();
   camera.Check();
   const std::lock_guard<std::recursive_mutex> hold(geom::CgalLock());
@@ -284,9 +286,43 @@ NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
   for (int f = 0; f < static_cast<int>(brep.faces.size()); ++f) {
     if (out.objects.object_of_face[f] >= 0) ++out.swept_faces;
   }
+  // The front corners of the unexplained patches (exact values of the
+  // doubles), each a convex polygon at its front depth.
+  std::vector<std::vector<Point3>> patch_fronts;
+  std::vector<int> patch_layer;
+  if (measured != nullptr && options.sweep_unexplained) {
+    const ExactView view(camera);
+    for (const UnexplainedPatch& patch : FindUnexplainedPatches(
+             brep, *measured, out.objects.support_face, options)) {
+      const FT z(patch.front_z);
+      std::vector<Point3> front;
+      for (const Eigen::Vector2d& uv : patch.hull_uv) {
+        const FT x = (FT(uv.x()) - view.cx) *
+                     (view.pinhole ? z / view.fx : view.pixel_size);
+        const FT y = (FT(uv.y()) - view.cy) *
+                     (view.pinhole ? z / view.fy : view.pixel_size);
+        front.emplace_back(x, y, z);
+      }
+      patch_fronts.push_back(std::move(front));
+      patch_layer.push_back(patch.layer);
+      out.unexplained_pixels += patch.pixels;
+    }
+  }
   // The far bound.
   double deepest = deepest_z, lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   bool any = false;
+  for (const std::vector<Point3>& front : patch_fronts) {
+    for (const Point3& corner : front) {
+      const double p[3] = {CGAL::to_double(corner.x()),
+                           CGAL::to_double(corner.y()),
+                           CGAL::to_double(corner.z())};
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = any ? std::min(lo[k], p[k]) : p[k];
+        hi[k] = any ? std::max(hi[k], p[k]) : p[k];
+      }
+      any = true;
+    }
+  }
   for (size_t v = 0; v < points.size(); ++v) {
     if (!swept[v]) continue;
     const Eigen::Vector3d& p = brep.vertices[v].point_cam;
@@ -343,6 +379,37 @@ NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
     parts.push_back(strip);
     ++out.jump_strips;
   }
+  // One soup per layer of patches apart from each other.
+  std::map<int, Soup> patch_layers;
+  for (size_t p = 0; p < patch_fronts.size(); ++p) {
+    const std::vector<Point3>& front = patch_fronts[p];
+    if (!(front[0].z() < far_z)) continue;  // a far bound set before it
+    // A fan, CCW seen from the sensor like the faces.
+    const Kernel::Vector_3 to_sensor = camera.IsPinhole()
+                                           ? Point3(0, 0, 0) - front[0]
+                                           : Kernel::Vector_3(0, 0, -1);
+    const bool reverse =
+        CGAL::cross_product(front[1] - front[0], front[2] - front[0]) *
+            to_sensor <
+        0;
+    std::vector<std::array<int, 3>> fan;
+    for (int k = 1; k + 1 < static_cast<int>(front.size()); ++k) {
+      fan.push_back(reverse ? std::array<int, 3>{k + 1, k, 0}
+                            : std::array<int, 3>{0, k, k + 1});
+    }
+    Sweep patch_sweep(front, camera, far_z);
+    const Soup prism = patch_sweep.Build(fan);
+    Soup& layer = patch_layers[patch_layer[p]];
+    const std::size_t offset = layer.points.size();
+    layer.points.insert(layer.points.end(), prism.points.begin(),
+                        prism.points.end());
+    for (std::vector<std::size_t> polygon : prism.polygons) {
+      for (std::size_t& v : polygon) v += offset;
+      layer.polygons.push_back(std::move(polygon));
+    }
+    ++out.unexplained_patches;
+  }
+  for (auto& [unused, layer] : patch_layers) parts.push_back(std::move(layer));
   NefSolid solid = NefSolid::UnionAll(parts);
   // The support plane closes the objects: keep what is on its outer side.
   if (out.objects.support_face >= 0) {
@@ -359,40 +426,58 @@ NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
     const Kernel::Vector_3 to_sensor =
         camera.IsPinhole() ? Point3(0, 0, 0) - a : Kernel::Vector_3(0, 0, -1);
     if (n * to_sensor < 0) n = -n;
-    // A box around the swept solid, a margin beyond it.
-    const Soup boundary = solid.Boundary();
-    Point3 box_lo = boundary.points.empty() ? a : boundary.points[0];
-    Point3 box_hi = box_lo;
-    for (const Point3& p : boundary.points) {
-      box_lo =
-          Point3(CGAL::min(box_lo.x(), p.x()), CGAL::min(box_lo.y(), p.y()),
-                 CGAL::min(box_lo.z(), p.z()));
-      box_hi =
-          Point3(CGAL::max(box_hi.x(), p.x()), CGAL::max(box_hi.y(), p.y()),
-                 CGAL::max(box_hi.z(), p.z()));
-    }
-    const Kernel::Vector_3 margin(1, 1, 1);
-    const Soup above = BoxAbovePlane(box_lo - margin, box_hi + margin, a, n);
-    solid = above.polygons.empty()
-                ? NefSolid()
-                : solid.Intersection(NefSolid::FromClosedSoup(above));
+    solid = ClipToSupports(solid, {{a, n}});
   }
   return solid;
 }
 
+NefSolid ClipToSupports(const NefSolid& solid,
+                        const std::vector<SupportPlane>& supports) {
+  Point3 lo, hi;
+  if (supports.empty() || !solid.Bounds(&lo, &hi)) return solid;
+  // The convex part of a box around the solid, a margin beyond it, on the
+  // outer side of every plane.
+  const Kernel::Vector_3 margin(1, 1, 1);
+  NefSolid clip;
+  for (size_t k = 0; k < supports.size(); ++k) {
+    const Soup above = BoxAbovePlane(lo - margin, hi + margin,
+                                     supports[k].point, supports[k].outward);
+    if (above.polygons.empty()) return NefSolid();
+    const NefSolid half = NefSolid::FromClosedSoup(above);
+    clip = k == 0 ? half : clip.Intersection(half);
+  }
+  return solid.Intersection(clip);
+}
+
 }  // namespace solid
 
-ViewSolid BuildViewSolid(const BRep& brep, const Camera& camera,
-                         double deepest_z, const ViewSolidOptions& options) {
+namespace {
+
+ViewSolid ViewSolidOf(const BRep& brep, const Camera& camera, double deepest_z,
+                      const ViewSolidOptions& options,
+                      const PointGrid* measured) {
   const std::lock_guard<std::recursive_mutex> hold(geom::CgalLock());
   ViewSolid out;
   const NefSolid solid =
-      solid::BuildViewNef(brep, camera, deepest_z, options, &out);
+      solid::BuildViewNef(brep, camera, deepest_z, options, &out, measured);
   const Soup boundary = solid.Boundary();
   out.mesh = solid::RoundedMesh(boundary);
   out.volume = geom::RoundToNearest(solid::SoupVolume(boundary));
   if (options.keep_nef) out.nef = solid.Text();
   return out;
+}
+
+}  // namespace
+
+ViewSolid BuildViewSolid(const BRep& brep, const Camera& camera,
+                         double deepest_z, const ViewSolidOptions& options) {
+  return ViewSolidOf(brep, camera, deepest_z, options, nullptr);
+}
+
+ViewSolid BuildViewSolid(const BRep& brep, const PointGrid& measured,
+                         const ViewSolidOptions& options) {
+  return ViewSolidOf(brep, measured.camera, measured.DeepestZ(), options,
+                     &measured);
 }
 
 }  // namespace rangebrep
