@@ -62,10 +62,10 @@ void BM_FuseReconstructed(benchmark::State& state) {
     state.SkipWithError("../shared/multiview is absent");
     return;
   }
-  ViewSolidOptions options;
-  options.sweep_unexplained = state.range(0) != 0;
+  FuseOptions options;
+  options.solid.sweep_unexplained = state.range(0) != 0;
   if (state.range(0) > 0) {
-    options.unexplained_min_pixels = static_cast<int>(state.range(0));
+    options.solid.unexplained_min_pixels = static_cast<int>(state.range(0));
   }
   for (auto _ : state) {
     benchmark::DoNotOptimize(FuseReconstructed(*views, options));

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -293,6 +294,34 @@ TEST(FuseCli, FusesTheSharedViewsAndRefusesBadPoses) {
                   Quote(shared + "/multiview/mv_box.object.off"));
   ASSERT_EQ(result.status, 0) << result.output;
   EXPECT_GE(nlohmann::json::parse(result.output)["iou"].get<double>(), 0.95);
+  // One pose tilted by half a degree (about the world's x axis through the
+  // camera): its floor and box lie off the others' planes, and that view is
+  // reported and left out. (A turn about the vertical would move its faces
+  // within their planes: plane agreement cannot see that.)
+  nlohmann::json poses =
+      nlohmann::json::parse(ReadText(shared + "/multiview/mv_box.poses.json"));
+  const double c = std::cos(0.5 * M_PI / 180), s = std::sin(0.5 * M_PI / 180);
+  for (auto& view : poses["views"]) {
+    view["depth"] = shared + "/multiview/" + view["depth"].get<std::string>();
+  }
+  auto& r = poses["views"][3]["R"];
+  for (int col = 0; col < 3; ++col) {
+    const double y = r[1][col].get<double>(), z = r[2][col].get<double>();
+    r[1][col] = c * y - s * z;
+    r[2][col] = s * y + c * z;
+  }
+  ::rangebrep::testing::WriteText(dir / "off.poses.json", poses.dump());
+  result = RunCli("fuse " + Quote(dir / "off.poses.json") + " --json " +
+                  Quote(dir / "off.json"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find("mv_box.v3.depth.png disagrees"),
+            std::string::npos)
+      << result.output;
+  const nlohmann::json off = nlohmann::json::parse(ReadText(dir / "off.json"));
+  for (int v = 0; v < 6; ++v) {
+    EXPECT_EQ(off["views"][v]["disagrees"].get<bool>(), v == 3) << v;
+    EXPECT_EQ(off["views"][v]["used"].get<bool>(), v != 3) << v;
+  }
 }
 
 }  // namespace

@@ -66,8 +66,8 @@ TEST(Fuse, BoxFromEightViewsIsExactlyTheBox) {
   for (const ReconstructedView& view : views) {
     ASSERT_EQ(view.brep.faces.size(), 3u);
   }
-  ViewSolidOptions options;
-  options.jump_margin_px = 0.0;
+  FuseOptions options;
+  options.solid.jump_margin_px = 0.0;
   const FusedSolid fused = FuseReconstructed(views, options);
   EXPECT_EQ(fused.volume, 50.0 * 50.0 * 40.0);
   // One face per plane (the views' faces on one plane merged), the box's

@@ -94,6 +94,9 @@ SolidScore FuseAndScore(const std::vector<ReconstructedView>& views,
   const FusedSolid fused = FuseReconstructed(views);
   EXPECT_EQ(fused.views.size(), views.size());
   for (const FusedView& view : fused.views) {
+    EXPECT_FALSE(view.disagrees) << view.depth_path;
+  }
+  for (const FusedView& view : fused.views) {
     EXPECT_TRUE(view.support) << view.depth_path;  // the floor
   }
   EXPECT_GT(fused.volume, 0.0);
@@ -148,6 +151,44 @@ TEST(FusedSynth, PyramidFromEightOrthographicViews) {
       FuseAndScore(ViewsAround(scene, 8, 50.0, 500.0, {0, 0, 25}), pyramid);
   EXPECT_GE(score.iou, 0.95);
   EXPECT_GE(score.contained, 0.98);
+}
+
+// A view whose pose is turned by 0.3 degree about its camera's centre: its
+// faces lie off the other views' planes by several times their noise. It
+// is reported and left out, and the solid still holds the object; kept, it
+// would cut 3.6% of the object away.
+TEST(FusedSynth, AViewWhosePoseIsOffIsReportedAndLeftOut) {
+  Scene scene;
+  scene.camera = Orthographic();
+  scene.noise.sigma = 0.15;
+  const Polyhedron l_prism = MakePrism(
+      {{-45, -40}, {45, -40}, {45, -10}, {-15, -10}, {-15, 40}, {-45, 40}},
+      45.0);
+  scene.objects = {l_prism};
+  std::vector<ReconstructedView> views =
+      ViewsAround(scene, 6, 45.0, 500.0, {0, 0, 20});
+  views[2].pose.rotation =
+      Eigen::AngleAxisd(0.3 * M_PI / 180,
+                        Eigen::Vector3d(1, 2, 0.5).normalized())
+          .toRotationMatrix() *
+      views[2].pose.rotation;
+  const FusedSolid fused = FuseReconstructed(views);
+  for (size_t v = 0; v < views.size(); ++v) {
+    EXPECT_EQ(fused.views[v].disagrees, v == 2) << v;
+    EXPECT_EQ(fused.views[v].used, v != 2) << v;
+    EXPECT_GT(fused.views[v].shared_faces, 0) << v;
+  }
+  EXPECT_GT(fused.views[2].offset_sigmas, 3.0);
+  const PolygonMesh truth = PolyhedraToMesh({l_prism});
+  const SolidScore score = ScoreSolid(fused.Mesh(), truth);
+  EXPECT_GE(score.iou, 0.95);
+  EXPECT_GE(score.contained, 0.98);
+  FuseOptions keep;
+  keep.keep_disagreeing = true;
+  const FusedSolid kept = FuseReconstructed(views, keep);
+  EXPECT_TRUE(kept.views[2].disagrees);
+  EXPECT_TRUE(kept.views[2].used);
+  EXPECT_LT(ScoreSolid(kept.Mesh(), truth).contained, 0.98);
 }
 
 }  // namespace

@@ -15,8 +15,20 @@
 namespace rangebrep {
 
 struct FuseOptions {
-  ReconstructionOptions reconstruction;
+  ReconstructionOptions reconstruction;  // for Fuse, which reconstructs
   ViewSolidOptions solid;
+  // A view disagrees with the others where the faces it shares with them
+  // lie off their planes by more than disagreement_sigmas times the faces'
+  // noise (the median over its shared faces; a pose or camera that is
+  // off). It is reported (FusedView::disagrees) and, unless
+  // keep_disagreeing, left out of the intersection: a view that is off
+  // would cut the object.
+  // With true poses the median is about 0.01 (the planes are fitted to many
+  // points); a view turned by 0.1 degree about its centre is at 1.4 in the
+  // test scenes, and already takes the fused solid from 0.9996 of the
+  // object to 0.988.
+  double disagreement_sigmas = 1.0;
+  bool keep_disagreeing = false;
   void Check() const;  // throws std::invalid_argument naming the field
 };
 
@@ -42,8 +54,13 @@ struct FusedView {
   int faces = 0;    // of its B-rep
   int objects = 0;  // swept
   bool support = false;
-  double volume = 0.0;        // of its solid
   double milliseconds = 0.0;  // reconstruction and solid
+  // Its faces paired with other views' faces on one plane, their median
+  // distance from those planes in noise units, and the verdict.
+  int shared_faces = 0;
+  double offset_sigmas = 0.0;
+  bool disagrees = false;
+  bool used = true;  // in the intersection
 };
 
 struct FusedSolid {
@@ -77,11 +94,12 @@ struct ReconstructedView {
   double milliseconds = 0.0;  // its reconstruction, for the report
 };
 FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
-                             const ViewSolidOptions& options = {});
+                             const FuseOptions& options = {});
 
 // The fused B-rep as JSON: vertices (xyz, exact), faces (loop, seen_by,
 // support_of), edges (vertices, faces on each side), views (depth file,
-// faces, objects, support found, milliseconds).
+// faces, objects, support found, milliseconds, shared faces, offset in
+// noise units, disagrees, used).
 std::string FusedSolidToJson(const FusedSolid& solid, int indent = 1);
 
 }  // namespace rangebrep

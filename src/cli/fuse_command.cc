@@ -45,6 +45,13 @@ void RegisterFuse(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--no-support", args->no_support,
                 "no support plane (floor) closes the views' solids");
+  sub->add_option("--disagreement", args->options.disagreement_sigmas,
+                  "a view whose shared faces lie off the other views' planes "
+                  "by more than this many times their noise disagrees: it is "
+                  "reported and left out")
+      ->capture_default_str();
+  sub->add_flag("--keep-disagreeing", args->options.keep_disagreeing,
+                "keep views that disagree in the solid (still reported)");
   sub->add_option("--unexplained-min-pixels", args->unexplained_min_pixels,
                   "sweep measured pixels no face explains, in groups of at "
                   "least this many (0: not at all)")
@@ -99,6 +106,16 @@ void RegisterFuse(CLI::App& app) {
         args->poses.c_str(), solid.views.size(), solid.faces.size(),
         solid.edges.size(), solid.vertices.size(), solid.volume, views_ms,
         solid.fuse_milliseconds);
+    for (const FusedView& view : solid.views) {
+      if (!view.disagrees) continue;
+      std::fprintf(
+          stderr,
+          "rangebrep: warning: %s disagrees with the other views: "
+          "its %d shared faces lie %.1f times their noise off the "
+          "others' planes (median); %s\n",
+          view.depth_path.c_str(), view.shared_faces, view.offset_sigmas,
+          view.used ? "kept (--keep-disagreeing)" : "left out of the solid");
+    }
   });
 }
 

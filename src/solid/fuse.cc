@@ -14,6 +14,7 @@
 #include "geom/cgal_lock.h"
 #include "geom/exact_geometry.h"
 #include "solid/nef_solid.h"
+#include "solid/view_agreement.h"
 
 namespace rangebrep {
 namespace {
@@ -76,6 +77,10 @@ double MsSince(std::chrono::steady_clock::time_point start) {
 void FuseOptions::Check() const {
   reconstruction.Check();
   solid.Check();
+  if (!(disagreement_sigmas > 0.0)) {
+    throw std::invalid_argument(
+        "fuse options: disagreement_sigmas must be > 0");
+  }
 }
 
 PolygonMesh FusedSolid::Mesh() const {
@@ -103,17 +108,43 @@ FusedSolid Fuse(const std::vector<PosedView>& views,
     out.milliseconds = MsSince(start);
     reconstructed.push_back(std::move(out));
   }
-  return FuseReconstructed(reconstructed, options.solid);
+  return FuseReconstructed(reconstructed, options);
 }
 
 FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
-                             const ViewSolidOptions& options) {
-  options.Check();
+                             const FuseOptions& fuse_options) {
+  fuse_options.Check();
+  const ViewSolidOptions& options = fuse_options.solid;
   if (views.empty()) throw std::invalid_argument("fuse: no views");
   FusedSolid out;
+  // Which views agree on the planes they share.
+  std::vector<const BRep*> breps;
+  std::vector<PosedView> poses;
+  for (const ReconstructedView& view : views) {
+    breps.push_back(&view.brep);
+    poses.push_back(view.pose);
+  }
+  solid::AgreementOptions agreement;
+  agreement.disagreement_sigmas = fuse_options.disagreement_sigmas;
+  const std::vector<solid::ViewAgreement> agree =
+      solid::JudgeAgreement(solid::WorldFaces(breps, poses),
+                            static_cast<int>(views.size()), agreement);
   std::vector<NefSolid> solids;
   std::vector<ViewPlanes> planes;
-  for (const ReconstructedView& view : views) {
+  for (size_t v = 0; v < views.size(); ++v) {
+    const ReconstructedView& view = views[v];
+    FusedView summary;
+    summary.depth_path = view.pose.depth_path;
+    summary.faces = static_cast<int>(view.brep.faces.size());
+    summary.shared_faces = agree[v].shared_faces;
+    summary.offset_sigmas = agree[v].offset_sigmas;
+    summary.disagrees = agree[v].disagrees;
+    summary.used = !agree[v].disagrees || fuse_options.keep_disagreeing;
+    if (!summary.used) {
+      planes.emplace_back();
+      out.views.push_back(summary);
+      continue;
+    }
     const auto start = std::chrono::steady_clock::now();
     const std::lock_guard<std::recursive_mutex> hold(geom::CgalLock());
     ViewSolid report;
@@ -127,9 +158,6 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
                            r(2, 0), r(2, 1), r(2, 2)},
                           {t.x(), t.y(), t.z()}));
     planes.push_back(WorldPlanes(view.brep, report.objects, view.pose));
-    FusedView summary;
-    summary.depth_path = view.pose.depth_path;
-    summary.faces = static_cast<int>(view.brep.faces.size());
     summary.objects = report.objects.objects;
     summary.support = report.objects.support_face >= 0;
     summary.milliseconds = view.milliseconds + MsSince(start);
@@ -223,7 +251,11 @@ std::string FusedSolidToJson(const FusedSolid& solid, int indent) {
                      {"faces", view.faces},
                      {"objects", view.objects},
                      {"support", view.support},
-                     {"milliseconds", view.milliseconds}});
+                     {"milliseconds", view.milliseconds},
+                     {"shared_faces", view.shared_faces},
+                     {"offset_sigmas", view.offset_sigmas},
+                     {"disagrees", view.disagrees},
+                     {"used", view.used}});
   }
   j["views"] = std::move(views);
   return j.dump(indent) + "\n";
