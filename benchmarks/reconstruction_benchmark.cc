@@ -18,7 +18,6 @@
 #include "rangebrep/synth.h"
 
 #if defined(__linux__)
-#include <malloc.h>  // mallopt (glibc)
 #endif
 
 namespace rangebrep {
@@ -82,16 +81,7 @@ PointGrid Boxes(int n) {
   return GridOfSynth(RenderScene(scene));
 }
 
-void Quiet() {
-#if defined(__linux__)
-  // As the CLI: keep freed maps (glibc would unmap and refault them).
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-#endif
-}
-
 void BM_ExactStage(benchmark::State& state) {
-  Quiet();
   const PointGrid* grid = Input(static_cast<int>(state.range(0)));
   if (grid == nullptr) {
     state.SkipWithError("../shared/abw is absent: no ABW image to time");
@@ -105,7 +95,6 @@ void BM_ExactStage(benchmark::State& state) {
 }
 
 void BM_Reconstruction(benchmark::State& state) {
-  Quiet();
   const PointGrid* grid = Input(static_cast<int>(state.range(0)));
   if (grid == nullptr) {
     state.SkipWithError("../shared/abw is absent: no ABW image to time");
@@ -117,7 +106,6 @@ void BM_Reconstruction(benchmark::State& state) {
 }
 
 void BM_ReconstructionBySize(benchmark::State& state) {
-  Quiet();
   const PointGrid grid = DemoAtWidth(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     benchmark::DoNotOptimize(Reconstruct(grid));
@@ -127,7 +115,6 @@ void BM_ReconstructionBySize(benchmark::State& state) {
 }
 
 void BM_ReconstructionByFaces(benchmark::State& state) {
-  Quiet();
   const PointGrid grid = Boxes(static_cast<int>(state.range(0)));
   size_t faces = 0;
   for (auto _ : state) {
@@ -157,3 +144,5 @@ BENCHMARK(BM_ReconstructionByFaces)
 
 }  // namespace
 }  // namespace rangebrep
+
+RANGEBREP_BENCHMARK_MAIN()

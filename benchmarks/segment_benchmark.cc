@@ -15,7 +15,6 @@
 #include "rangebrep/synth.h"
 
 #if defined(__linux__)
-#include <malloc.h>  // mallopt (glibc)
 #endif
 
 namespace rangebrep {
@@ -124,18 +123,4 @@ BENCHMARK(BM_Segmentation)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace rangebrep
 
-// The allocator tuning of src/cli/main.cc, so the stages are timed as the
-// program runs them: without it glibc unmaps every freed result map and
-// each call pays ~1,700 page faults. (This main replaces benchmark_main's,
-// which the linker then does not pull from the archive.)
-int main(int argc, char** argv) {
-#if defined(__GLIBC__)
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
-#endif
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+RANGEBREP_BENCHMARK_MAIN()

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "rangebrep/fuse.h"
 #include "rangebrep/io.h"
 #include "rangebrep/point_grid.h"
@@ -94,3 +95,5 @@ BENCHMARK(BM_Fuse)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 }  // namespace rangebrep
+
+RANGEBREP_BENCHMARK_MAIN()
