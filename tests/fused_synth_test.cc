@@ -108,18 +108,30 @@ SolidScore FuseAndScore(const std::vector<ReconstructedView>& views,
   return score;
 }
 
-TEST(FusedSynth, LPrismFromSixOrthographicViews) {
+// The object on the floor in orthographic views with Gaussian noise.
+Scene OrthographicScene(const Polyhedron& object) {
   Scene scene;
   scene.camera = Orthographic();
   scene.noise.sigma = 0.15;
-  const Polyhedron l_prism = MakePrism(
+  scene.objects = {object};
+  return scene;
+}
+
+Polyhedron LPrism() {
+  return MakePrism(
       {{-45, -40}, {45, -40}, {45, -10}, {-15, -10}, {-15, 40}, {-45, 40}},
       45.0);
-  scene.objects = {l_prism};
-  const SolidScore score =
-      FuseAndScore(ViewsAround(scene, 6, 45.0, 500.0, {0, 0, 20}), l_prism);
+}
+
+void ExpectTargets(const SolidScore& score) {
   EXPECT_GE(score.iou, 0.95);
   EXPECT_GE(score.contained, 0.98);
+}
+
+TEST(FusedSynth, LPrismFromSixOrthographicViews) {
+  ExpectTargets(FuseAndScore(
+      ViewsAround(OrthographicScene(LPrism()), 6, 45.0, 500.0, {0, 0, 20}),
+      LPrism()));
 }
 
 TEST(FusedSynth, RotatedBoxFromFivePinholeViews) {
@@ -131,26 +143,19 @@ TEST(FusedSynth, RotatedBoxFromFivePinholeViews) {
   const Polyhedron box =
       TransformPolyhedron(MakeBox({80, 60, 50}), turn, {0, 0, 25});
   scene.objects = {box};
-  const SolidScore score =
-      FuseAndScore(ViewsAround(scene, 5, 40.0, 450.0, {0, 0, 25}), box);
-  EXPECT_GE(score.iou, 0.95);
-  EXPECT_GE(score.contained, 0.98);
+  ExpectTargets(
+      FuseAndScore(ViewsAround(scene, 5, 40.0, 450.0, {0, 0, 25}), box));
 }
 
 // A pyramid's faces are seen obliquely from every side: where a view's
 // segmentation loses a face seen nearly edge-on, its unexplained pixels
 // keep the solid conservative.
 TEST(FusedSynth, PyramidFromEightOrthographicViews) {
-  Scene scene;
-  scene.camera = Orthographic();
-  scene.noise.sigma = 0.15;
   const Polyhedron pyramid = MakeConvexHull(
       {{-50, -40, 0}, {50, -40, 0}, {50, 40, 0}, {-50, 40, 0}, {5, 0, 70}});
-  scene.objects = {pyramid};
-  const SolidScore score =
-      FuseAndScore(ViewsAround(scene, 8, 50.0, 500.0, {0, 0, 25}), pyramid);
-  EXPECT_GE(score.iou, 0.95);
-  EXPECT_GE(score.contained, 0.98);
+  ExpectTargets(FuseAndScore(
+      ViewsAround(OrthographicScene(pyramid), 8, 50.0, 500.0, {0, 0, 25}),
+      pyramid));
 }
 
 // A view whose pose is turned by 0.3 degree about its camera's centre: its
@@ -158,15 +163,8 @@ TEST(FusedSynth, PyramidFromEightOrthographicViews) {
 // is reported and left out, and the solid still holds the object; kept, it
 // would cut 3.6% of the object away.
 TEST(FusedSynth, AViewWhosePoseIsOffIsReportedAndLeftOut) {
-  Scene scene;
-  scene.camera = Orthographic();
-  scene.noise.sigma = 0.15;
-  const Polyhedron l_prism = MakePrism(
-      {{-45, -40}, {45, -40}, {45, -10}, {-15, -10}, {-15, 40}, {-45, 40}},
-      45.0);
-  scene.objects = {l_prism};
   std::vector<ReconstructedView> views =
-      ViewsAround(scene, 6, 45.0, 500.0, {0, 0, 20});
+      ViewsAround(OrthographicScene(LPrism()), 6, 45.0, 500.0, {0, 0, 20});
   views[2].pose.rotation =
       Eigen::AngleAxisd(0.3 * M_PI / 180,
                         Eigen::Vector3d(1, 2, 0.5).normalized())
@@ -179,10 +177,8 @@ TEST(FusedSynth, AViewWhosePoseIsOffIsReportedAndLeftOut) {
     EXPECT_GT(fused.views[v].shared_faces, 0) << v;
   }
   EXPECT_GT(fused.views[2].offset_sigmas, 3.0);
-  const PolygonMesh truth = PolyhedraToMesh({l_prism});
-  const SolidScore score = ScoreSolid(fused.Mesh(), truth);
-  EXPECT_GE(score.iou, 0.95);
-  EXPECT_GE(score.contained, 0.98);
+  const PolygonMesh truth = PolyhedraToMesh({LPrism()});
+  ExpectTargets(ScoreSolid(fused.Mesh(), truth));
   FuseOptions keep;
   keep.keep_disagreeing = true;
   const FusedSolid kept = FuseReconstructed(views, keep);
