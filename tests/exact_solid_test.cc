@@ -241,6 +241,22 @@ TEST(ViewSolid, FarBoundBeforeAVertexIsRefused) {
   EXPECT_THROW(options.Check(), std::invalid_argument);
 }
 
+// A frame (a face with a hole, bridged into one loop by PolyhedraToMesh)
+// scored exactly: its faces are triangulated with the hole left open.
+TEST(ScoreSolid, FaceWithAHoleIsScoredWithItsHole) {
+  const Polyhedron frame = MakeExtrusion({{0, 0}, {10, 0}, {10, 8}, {0, 8}},
+                                         {{{2, 2}, {2, 6}, {8, 6}, {8, 2}}}, 3);
+  const PolygonMesh mesh = PolyhedraToMesh({frame});
+  const SolidScore self = ScoreSolid(mesh, mesh);
+  EXPECT_TRUE(self.closed);
+  EXPECT_EQ(self.volume, (80.0 - 24.0) * 3.0);
+  EXPECT_EQ(self.iou, 1.0);
+  // The hole's block is outside it.
+  const PolygonMesh block =
+      PolyhedraToMesh({Moved(MakeBox({6, 4, 3}), {5, 4, 1.5})});
+  EXPECT_EQ(ScoreSolid(mesh, block).common_volume, 0.0);
+}
+
 TEST(ScoreSolid, BoxAgainstItselfAndAgainstAHalf) {
   const Polyhedron box = MakeBox({2, 2, 2});
   const PolygonMesh mesh = PolyhedraToMesh({box});

@@ -54,8 +54,8 @@ bool ScoreView(const std::string& prefix, SolidScore* score) {
 TEST(ViewSolidScenes, BundledScenesHoldTheirObjects) {
   TempDir dir;
   int scored = 0;
-  for (const char* name :
-       {"two_on_floor", "occlusion", "pyramid", "hex_prism", "L_prism"}) {
+  for (const char* name : {"two_on_floor", "occlusion", "pyramid", "hex_prism",
+                           "L_prism", "frame_hole"}) {
     const std::string prefix = dir / name;
     WriteSynthResult(prefix, RenderScene(ReadSceneJson(DataDir() + "/" + name +
                                                        ".scene.json")));
@@ -64,7 +64,7 @@ TEST(ViewSolidScenes, BundledScenesHoldTheirObjects) {
     ++scored;
     EXPECT_GE(score.contained, 0.99) << name;
   }
-  EXPECT_GE(scored, 4);
+  EXPECT_GE(scored, 5);
 }
 
 TEST(ViewSolidScenes, MultiviewViewsHoldTheObject) {

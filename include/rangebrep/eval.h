@@ -215,7 +215,9 @@ std::string EvalReportToJson(const EvalReport& report, int indent = 2);
 
 // The true objects of a synthetic scene's gt.json (closed polyhedra, camera
 // frame) as one mesh, leaving out those named exclude_name (the floor slab,
-// which is not an object; FORMAT.md). InputError on a bad file.
+// which is not an object; FORMAT.md); a face's holes are joined to its loop
+// by cuts run once each way (as PolyhedraToMesh writes them; ScoreSolid
+// takes them). InputError on a bad file.
 PolygonMesh LoadTrueObjects(const std::string& gt_json,
                             const std::string& exclude_name = "floor");
 

@@ -34,13 +34,6 @@ PolygonMesh LoadTrueObjects(const std::string& gt_json,
         object["name"].get<std::string>() == exclude_name) {
       continue;
     }
-    if (object.contains("holes")) {
-      // A polygon mesh has no faces with holes; scoring such an object
-      // would need its faces triangulated first.
-      throw InputError(gt_json, where +
-                                    " has faces with holes, which solid "
-                                    "scoring does not take yet");
-    }
     const int base = static_cast<int>(mesh.vertices.size());
     const int count = static_cast<int>(object["vertices"].size());
     for (const auto& v : object["vertices"]) {
@@ -68,6 +61,38 @@ PolygonMesh LoadTrueObjects(const std::string& gt_json,
         loop.push_back(base + k.get<int>());
       }
       mesh.faces.push_back(loop);
+    }
+    // "holes": [[face, [loop, ...]], ...]: each hole joined to its face's
+    // loop by a cut run once each way (first corner to first corner), as
+    // PolyhedraToMesh writes them.
+    if (!object.contains("holes")) continue;
+    const int first_face = static_cast<int>(mesh.faces.size()) -
+                           static_cast<int>(object["faces"].size());
+    for (const auto& entry : object["holes"]) {
+      if (!entry.is_array() || entry.size() != 2 ||
+          !entry[0].is_number_integer() || !entry[1].is_array() ||
+          entry[0].get<int>() < 0 ||
+          entry[0].get<size_t>() >= object["faces"].size()) {
+        throw InputError(gt_json, where + ".holes: not [face, [loop, ...]]");
+      }
+      std::vector<int>& face = mesh.faces[first_face + entry[0].get<int>()];
+      for (const auto& hole : entry[1]) {
+        if (!hole.is_array() || hole.size() < 3) {
+          throw InputError(gt_json, where + ".holes: a loop of fewer than 3");
+        }
+        const int start = face[0];
+        std::vector<int> bridged = face;
+        bridged.push_back(start);
+        for (const auto& k : hole) {
+          if (!k.is_number_integer() || k.get<int>() < 0 ||
+              k.get<int>() >= count) {
+            throw InputError(gt_json, where + ".holes: index out of range");
+          }
+          bridged.push_back(base + k.get<int>());
+        }
+        bridged.push_back(base + hole[0].get<int>());
+        face = std::move(bridged);
+      }
     }
   }
   return mesh;

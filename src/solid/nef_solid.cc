@@ -8,7 +8,6 @@
 #include <CGAL/IO/Nef_polyhedron_iostream_3.h>
 #include <CGAL/Nef_polyhedron_3.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
-#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/convert_nef_polyhedron_to_polygon_mesh.h>
 #include <gmpxx.h>
@@ -20,6 +19,7 @@
 #include <stdexcept>
 
 #include "geom/exact_geometry.h"
+#include "solid/polygon_triangles.h"
 
 namespace rangebrep::solid {
 
@@ -362,20 +362,11 @@ Soup TriangleSoup(const PolygonMesh& input) {
           {std::size_t(face[0]), std::size_t(face[1]), std::size_t(face[2])});
       continue;
     }
-    // A polygon of more corners, alone in a mesh, triangulated by CGAL (a
-    // constrained triangulation in its plane: right for non-convex ones).
-    Mesh piece;
-    std::vector<Mesh::Vertex_index> loop;
-    for (int v : face) loop.push_back(piece.add_vertex(soup.points[v]));
-    if (piece.add_face(loop) == Mesh::null_face()) continue;
-    PMP::triangulate_faces(piece);
-    for (const Mesh::Face_index f : piece.faces()) {
-      std::vector<std::size_t> tri;
-      for (const Mesh::Vertex_index v :
-           CGAL::vertices_around_face(piece.halfedge(f), piece)) {
-        tri.push_back(face[v.idx()]);
-      }
-      soup.polygons.push_back(tri);
+    // A polygon of more corners (non-convex, or with holes bridged in):
+    // a constrained triangulation in its plane.
+    for (const auto& tri : TrianglesOfLoop(mesh.vertices, face)) {
+      soup.polygons.push_back(
+          {std::size_t(tri[0]), std::size_t(tri[1]), std::size_t(tri[2])});
     }
   }
   return soup;

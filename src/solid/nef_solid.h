@@ -95,8 +95,9 @@ FT SoupVolume(const Soup& soup);
 // The soup with every point rounded once to the nearest double.
 PolygonMesh RoundedMesh(const Soup& soup);
 
-// The exact value of a double mesh's vertices, fan-triangulated faces (a
-// rounded mesh's polygons are planar only to within rounding), as a soup.
+// The exact value of a double mesh's vertices and its faces triangulated
+// (a rounded mesh's polygons are planar only to within rounding; faces may
+// have holes bridged in: TrianglesOfLoop), as a soup.
 Soup TriangleSoup(const PolygonMesh& mesh);
 
 }  // namespace rangebrep::solid
