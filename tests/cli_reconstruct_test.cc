@@ -241,11 +241,19 @@ TEST(EvalSolidCli, ASurfaceThatBoundsNoSolidIsRefusedNamingTheFiles) {
   Polyhedron box = MakeBox({2, 2, 2}), beside = box;
   for (auto& v : beside.vertices) v += Eigen::Vector3d(2, 2, 0);
   WriteOff(dir / "edge.off", PolyhedraToMesh({box, beside}));  // one edge
-  WriteOff(dir / "box.off", PolyhedraToMesh({box}));
-  const auto result = RunCli("eval --solid " + Quote(dir / "edge.off") + " " +
-                             Quote(dir / "box.off"));
+  PolygonMesh open = PolyhedraToMesh({box});
+  open.faces.pop_back();
+  WriteOff(dir / "open.off", open);
+  // Two boxes sharing an edge are a solid (no mesh takes its surface).
+  auto result = RunCli("eval --solid " + Quote(dir / "edge.off") + " " +
+                       Quote(dir / "edge.off"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_EQ(nlohmann::json::parse(result.output)["volume"].get<double>(), 16.0);
+  // A truth that does not close up bounds none.
+  result = RunCli("eval --solid " + Quote(dir / "edge.off") + " " +
+                  Quote(dir / "open.off"));
   EXPECT_EQ(result.status, 2) << result.output;
-  EXPECT_NE(result.output.find("edge.off"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("open.off"), std::string::npos) << result.output;
 }
 
 TEST(FuseCli, FusesTheSharedViewsAndRefusesBadPoses) {

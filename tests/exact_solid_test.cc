@@ -273,11 +273,16 @@ TEST(ScoreSolid, BoxAgainstItselfAndAgainstAHalf) {
   open.faces.pop_back();
   EXPECT_FALSE(ScoreSolid(open, mesh).closed);
   // Two boxes that touch at a corner (its vertex given twice) are scored
-  // as two solids; two that share an edge bound no solid and are refused.
+  // as two solids; two that share an edge (no mesh takes the surface) by
+  // the parity of the tetrahedra on its triangles.
   const PolygonMesh corner = PolyhedraToMesh({box, Moved(box, {2, 2, 2})});
   EXPECT_EQ(ScoreSolid(corner, corner).volume, 16.0);
   const PolygonMesh edge = PolyhedraToMesh({box, Moved(box, {2, 2, 0})});
-  EXPECT_THROW(ScoreSolid(edge, mesh), std::invalid_argument);
+  score = ScoreSolid(edge, mesh);
+  EXPECT_EQ(score.volume, 16.0);
+  EXPECT_EQ(score.common_volume, 8.0);
+  // A truth that does not close up bounds nothing: refused.
+  EXPECT_THROW(ScoreSolid(mesh, open), std::invalid_argument);
 }
 
 }  // namespace

@@ -124,11 +124,69 @@ Nef NefOfManifoldSoup(const Soup& soup) {
   return Nef(mesh);
 }
 
+// Whether every directed edge is run as often as its reverse: the soup
+// closes up (however its surfaces touch).
+bool ClosesUp(const Soup& soup) {
+  std::map<std::pair<std::size_t, std::size_t>, int> uses;
+  for (const auto& polygon : soup.polygons) {
+    for (std::size_t k = 0; k < polygon.size(); ++k) {
+      ++uses[{polygon[k], polygon[(k + 1) % polygon.size()]}];
+    }
+  }
+  for (const auto& [edge, count] : uses) {
+    const auto reverse = uses.find({edge.second, edge.first});
+    if (reverse == uses.end() || reverse->second != count) return false;
+  }
+  return true;
+}
+
+constexpr std::size_t kMaxParityTriangles = 64;
+
+// The solid a closed, outward soup of triangles bounds, however its
+// surface touches itself: the points that an odd number of the tetrahedra
+// (apex, triangle) hold, a ray from the apex crossing the surface an odd
+// number of times to reach them. Slower than building from a mesh (a
+// symmetric difference per triangle), for the soups no mesh takes.
+Nef NefByParity(const Soup& soup) {
+  const Point3& apex = soup.points[soup.polygons[0][0]];
+  std::vector<Nef> level;
+  for (const auto& t : soup.polygons) {
+    const Point3 &a = soup.points[t[0]], &b = soup.points[t[1]],
+                 &c = soup.points[t[2]];
+    const CGAL::Orientation turn = CGAL::orientation(apex, a, b, c);
+    if (turn == CGAL::COPLANAR) continue;
+    Soup tetra;
+    tetra.points = {apex, a, b, c};
+    // Outward faces of the tetrahedron (0 apex, 1 2 3 the triangle).
+    tetra.polygons = turn == CGAL::NEGATIVE
+                         ? std::vector<std::vector<std::size_t>>{{1, 2, 3},
+                                                                 {0, 2, 1},
+                                                                 {0, 3, 2},
+                                                                 {0, 1, 3}}
+                         : std::vector<std::vector<std::size_t>>{
+                               {3, 2, 1}, {0, 1, 2}, {0, 2, 3}, {0, 3, 1}};
+    level.push_back(NefOfManifoldSoup(tetra));
+  }
+  if (level.empty()) return Nef();
+  while (level.size() > 1) {
+    std::vector<Nef> next;
+    for (std::size_t k = 0; k + 1 < level.size(); k += 2) {
+      next.push_back(level[k].symmetric_difference(level[k + 1]));
+    }
+    if (level.size() % 2 == 1) next.push_back(level.back());
+    level = std::move(next);
+  }
+  return level[0].regularization();
+}
+
 }  // namespace
 
 NefSolid NefSolid::FromClosedSoup(const Soup& soup) {
   NefSolid out;
   if (soup.polygons.empty()) return out;
+  if (!ClosesUp(soup)) {
+    throw std::invalid_argument("a surface that bounds no solid (not closed)");
+  }
   if (PMP::is_polygon_soup_a_polygon_mesh(soup.polygons)) {
     out.impl_.reset(NewImpl(NefOfManifoldSoup(soup)));
     return out;
@@ -168,8 +226,21 @@ NefSolid NefSolid::FromClosedSoup(const Soup& soup) {
     std::sort(sorted.begin(), sorted.end(), less);
     if (!PMP::is_polygon_soup_a_polygon_mesh(part.polygons) ||
         std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
-      // Pinched at a point of its own: no Nef polyhedron takes it.
-      throw std::invalid_argument("a surface that bounds no solid");
+      // Touching itself along an edge, or pinched at a point of its own:
+      // no mesh takes it, but a closed soup of triangles still bounds a
+      // solid.
+      // The parity costs a symmetric difference per triangle, and they
+      // grow with the triangles' overlaps: small soups only (a fused
+      // solid of 700 triangles took over ten minutes).
+      const bool triangles = std::all_of(
+          soup.polygons.begin(), soup.polygons.end(),
+          [](const std::vector<std::size_t>& p) { return p.size() == 3; });
+      if (!triangles || soup.polygons.size() > kMaxParityTriangles) {
+        throw std::invalid_argument("a surface that bounds no solid");
+      }
+      NefSolid whole;
+      whole.impl_.reset(NewImpl(NefByParity(soup)));
+      return whole;
     }
     if (SixVolume(part) < 0) {
       for (auto& polygon : part.polygons) {

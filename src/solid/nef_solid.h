@@ -32,7 +32,11 @@ struct Soup {
 class NefSolid {
  public:
   NefSolid();  // empty
-  // The solid a closed, outward, manifold soup bounds (planar polygons).
+  // The solid a closed, outward soup bounds (planar polygons): surfaces
+  // touching at a point are split there; a small soup of triangles (64 at
+  // most) that touches itself along an edge is built by the parity of
+  // tetrahedra. Throws std::invalid_argument for a surface that bounds no
+  // solid, or one that touches itself and is larger.
   static NefSolid FromClosedSoup(const Soup& soup);
   // The union of closed soups, in a balanced tree of unions (each boolean
   // costs with the size of its operands).
