@@ -63,19 +63,6 @@ class NefSolid {
   std::shared_ptr<const Impl> impl_;
 };
 
-// A support plane: a point of it and its normal towards the objects.
-struct SupportPlane {
-  Point3 point;
-  Kernel::Vector_3 outward;
-};
-
-// The part of the solid on the outer side of each support plane. (One
-// clip of the views' intersection by all their planes is the same solid as
-// each view's clipped by its own, but costs twice as much: the unclipped
-// solids' intersection reaches far below the floor.)
-NefSolid ClipToSupports(const NefSolid& solid,
-                        const std::vector<SupportPlane>& supports);
-
 // BuildViewSolid's exact solid (ViewSolid's other fields in report);
 // measured may be null (no unexplained pixels swept).
 NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,

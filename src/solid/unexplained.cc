@@ -225,9 +225,9 @@ std::vector<UnexplainedPatch> FindUnexplainedPatches(
     front_z = std::floor(front_z * 1024.0) / 1024.0;
     std::vector<std::vector<Fixed>> hulls;
     SplitIntoPatches(px, &hulls);
-    for (const std::vector<Fixed>& hull : hulls) {
-      patches.push_back(
-          {Widened(hull, 0.125), front_z, static_cast<int>(px.size())});
+    for (size_t k = 0; k < hulls.size(); ++k) {
+      patches.push_back({Widened(hulls[k], 0.125), front_z,
+                         k == 0 ? static_cast<int>(px.size()) : 0});
     }
   }
   // Layers: each patch in the first layer none of whose patches it meets.

@@ -18,7 +18,7 @@ namespace rangebrep::solid {
 struct UnexplainedPatch {
   std::vector<Eigen::Vector2d> hull_uv;  // corners, CCW in (u, v)
   double front_z = 0.0;                  // camera depth
-  int pixels = 0;                        // of the group it comes from
+  int pixels = 0;  // of its group, on the group's first patch (0 after)
   // Patches of one layer are apart in the image (their sweeps disjoint),
   // so one closed soup holds them all: one Nef construction, one union.
   int layer = 0;

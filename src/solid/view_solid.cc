@@ -253,6 +253,22 @@ std::vector<Soup> JumpStrips(const BRep& brep,
   return strips;
 }
 
+// The part of the solid on the outer side of the plane through point with
+// normal outward: its intersection with the convex part of a box around
+// it, a margin beyond, on that side. (Clipping the intersection of several
+// views once, by all their planes, gives the same solid but cost twice as
+// much: the unclipped solids' intersection reaches far below the floor.)
+NefSolid ClipAbovePlane(const NefSolid& solid, const Point3& point,
+                        const Kernel::Vector_3& outward) {
+  Point3 lo, hi;
+  if (!solid.Bounds(&lo, &hi)) return solid;
+  const Kernel::Vector_3 margin(1, 1, 1);
+  const Soup above = BoxAbovePlane(lo - margin, hi + margin, point, outward);
+  return above.polygons.empty()
+             ? NefSolid()
+             : solid.Intersection(NefSolid::FromClosedSoup(above));
+}
+
 }  // namespace
 
 namespace solid {
@@ -426,27 +442,9 @@ NefSolid BuildViewNef(const BRep& brep, const Camera& camera, double deepest_z,
     const Kernel::Vector_3 to_sensor =
         camera.IsPinhole() ? Point3(0, 0, 0) - a : Kernel::Vector_3(0, 0, -1);
     if (n * to_sensor < 0) n = -n;
-    solid = ClipToSupports(solid, {{a, n}});
+    solid = ClipAbovePlane(solid, a, n);
   }
   return solid;
-}
-
-NefSolid ClipToSupports(const NefSolid& solid,
-                        const std::vector<SupportPlane>& supports) {
-  Point3 lo, hi;
-  if (supports.empty() || !solid.Bounds(&lo, &hi)) return solid;
-  // The convex part of a box around the solid, a margin beyond it, on the
-  // outer side of every plane.
-  const Kernel::Vector_3 margin(1, 1, 1);
-  NefSolid clip;
-  for (size_t k = 0; k < supports.size(); ++k) {
-    const Soup above = BoxAbovePlane(lo - margin, hi + margin,
-                                     supports[k].point, supports[k].outward);
-    if (above.polygons.empty()) return NefSolid();
-    const NefSolid half = NefSolid::FromClosedSoup(above);
-    clip = k == 0 ? half : clip.Intersection(half);
-  }
-  return solid.Intersection(clip);
 }
 
 }  // namespace solid
