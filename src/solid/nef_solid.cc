@@ -59,61 +59,102 @@ Kernel::Exact_kernel::FT SixVolume(const Soup& soup) {
   return six_volume;
 }
 
-// The soup with each point that several fans of polygons share (surfaces
-// touching there) copied once per fan, so that every point has one fan.
-// Fans: the polygons around a point joined across the edges they share
-// there (PMP's orient_polygon_soup does this too, but can loop forever on
-// a soup it cannot orient).
+// The soup with a copy of a point for each fan of polygons around it, so
+// that every edge is run by one pair of polygons and every point has one
+// fan: where surfaces touch at a point or along an edge, each gets its own
+// copies. Around an edge run by several pairs, the polygons are taken in
+// order of angle about it (exactly), and each one running it b -> a is
+// paired with the next running it a -> b: between them is solid.
 Soup SplitFans(const Soup& soup) {
-  Soup out = soup;
-  // Around each point: (polygon, its corner index) of every use.
-  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> uses(
-      soup.points.size());
+  using Vector3 = Kernel::Vector_3;
+  // Corners: (polygon, index) numbered consecutively.
+  std::vector<std::size_t> first(soup.polygons.size() + 1, 0);
   for (std::size_t f = 0; f < soup.polygons.size(); ++f) {
-    for (std::size_t k = 0; k < soup.polygons[f].size(); ++k) {
-      uses[soup.polygons[f][k]].push_back({f, k});
+    first[f + 1] = first[f] + soup.polygons[f].size();
+  }
+  std::vector<std::size_t> parent(first.back());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&parent](std::size_t c) {
+    while (parent[c] != c) c = parent[c] = parent[parent[c]];
+    return c;
+  };
+  auto corner = [&](std::size_t f, std::size_t k) {
+    return first[f] + k % soup.polygons[f].size();
+  };
+  // Each undirected edge's uses: (polygon, index of its first corner).
+  std::map<std::pair<std::size_t, std::size_t>,
+           std::vector<std::pair<std::size_t, std::size_t>>>
+      uses;
+  for (std::size_t f = 0; f < soup.polygons.size(); ++f) {
+    const auto& loop = soup.polygons[f];
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      const std::size_t a = loop[k], b = loop[(k + 1) % loop.size()];
+      uses[std::minmax(a, b)].push_back({f, k});
     }
   }
-  for (std::size_t v = 0; v < uses.size(); ++v) {
-    const auto& around = uses[v];
-    if (around.size() < 2) continue;
-    // Two uses are joined when their polygons share an edge at v: the
-    // next or previous corner of one is the next or previous of the other.
-    auto neighbours = [&](std::size_t u) {
-      const auto& polygon = soup.polygons[around[u].first];
-      const std::size_t n = polygon.size(), k = around[u].second;
-      return std::array<std::size_t, 2>{polygon[(k + 1) % n],
-                                        polygon[(k + n - 1) % n]};
+  auto join = [&](std::pair<std::size_t, std::size_t> p,
+                  std::pair<std::size_t, std::size_t> q) {
+    // p runs a -> b, q runs b -> a: their corners at a and at b are one.
+    parent[root(corner(p.first, p.second))] =
+        root(corner(q.first, q.second + 1));
+    parent[root(corner(p.first, p.second + 1))] =
+        root(corner(q.first, q.second));
+  };
+  for (const auto& [edge, list] : uses) {
+    if (list.size() == 2) {
+      join(list[0], list[1]);
+      continue;
+    }
+    const auto [a, b] = edge;
+    const Vector3 e = soup.points[b] - soup.points[a];
+    const Vector3 u = CGAL::cross_product(
+        e, e.x() != 0 || e.y() != 0 ? Vector3(0, 0, 1) : Vector3(1, 0, 0));
+    const Vector3 w = CGAL::cross_product(e, u);
+    struct Use {
+      std::pair<std::size_t, std::size_t> at;
+      bool forward;  // runs a -> b
+      FT x, y;       // its direction into the polygon, about e
     };
-    std::vector<int> fan(around.size(), -1);
-    int fans = 0;
-    for (std::size_t start = 0; start < around.size(); ++start) {
-      if (fan[start] >= 0) continue;
-      std::vector<std::size_t> stack = {start};
-      fan[start] = fans;
-      while (!stack.empty()) {
-        const std::size_t u = stack.back();
-        stack.pop_back();
-        const auto nu = neighbours(u);
-        for (std::size_t w = 0; w < around.size(); ++w) {
-          if (fan[w] >= 0) continue;
-          const auto nw = neighbours(w);
-          if (nu[0] == nw[1] || nu[1] == nw[0] || nu[0] == nw[0] ||
-              nu[1] == nw[1]) {
-            fan[w] = fans;
-            stack.push_back(w);
-          }
-        }
-      }
-      ++fans;
+    std::vector<Use> around;
+    for (const auto& use : list) {
+      const auto& loop = soup.polygons[use.first];
+      std::vector<Point3> corners;
+      for (std::size_t v : loop) corners.push_back(soup.points[v]);
+      Kernel::Plane_3 plane;
+      LoopPlane(corners, &plane);
+      const bool forward = loop[use.second] == a;
+      // Into the polygon: left of its edge, n x (its direction).
+      const Vector3 into =
+          CGAL::cross_product(plane.orthogonal_vector(), forward ? e : -e);
+      around.push_back({use, forward, into * u, into * w});
     }
-    for (int k = 1; k < fans; ++k) {
-      const std::size_t copy = out.points.size();
-      out.points.push_back(soup.points[v]);
-      for (std::size_t u = 0; u < around.size(); ++u) {
-        if (fan[u] == k) out.polygons[around[u].first][around[u].second] = copy;
+    auto upper = [](const Use& p) { return p.y > 0 || (p.y == 0 && p.x > 0); };
+    std::sort(around.begin(), around.end(), [&](const Use& p, const Use& q) {
+      if (upper(p) != upper(q)) return upper(p);
+      return p.x * q.y - p.y * q.x > 0;
+    });
+    // b -> a (solid on its side of larger angle) with the next a -> b.
+    for (std::size_t k = 0; k < around.size(); ++k) {
+      if (around[k].forward) continue;
+      const Use& next = around[(k + 1) % around.size()];
+      if (!next.forward) {
+        throw std::invalid_argument("a surface that bounds no solid");
       }
+      join(next.at, around[k].at);
     }
+  }
+  Soup out;
+  out.points.reserve(soup.points.size());
+  std::map<std::size_t, std::size_t> copy_of;  // corner class -> point
+  for (std::size_t f = 0; f < soup.polygons.size(); ++f) {
+    std::vector<std::size_t> loop;
+    for (std::size_t k = 0; k < soup.polygons[f].size(); ++k) {
+      const auto [it, added] =
+          copy_of.emplace(root(corner(f, k)), out.points.size());
+      if (added) out.points.push_back(soup.points[soup.polygons[f][k]]);
+      loop.push_back(it->second);
+    }
+    out.polygons.push_back(std::move(loop));
   }
   return out;
 }
@@ -346,6 +387,11 @@ Soup NefSolid::Boundary() const {
       if (loop.size() >= 3) soup.polygons.push_back(loop);
     }
     if (path.size() >= 3) soup.polygons.push_back(path);
+  }
+  // Where the solid touches itself (at a point, along an edge), a copy of
+  // the point per fan: a manifold mesh that every reader takes.
+  if (!PMP::is_polygon_soup_a_polygon_mesh(soup.polygons)) {
+    return SplitFans(soup);
   }
   return soup;
 }
