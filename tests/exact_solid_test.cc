@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "exact_fixture.h"
@@ -11,6 +12,7 @@
 #include "rangebrep/exact_stage.h"
 #include "rangebrep/point_grid.h"
 #include "rangebrep/solid.h"
+#include "solid/nef_solid.h"
 
 namespace rangebrep {
 namespace {
@@ -255,6 +257,28 @@ TEST(ScoreSolid, FaceWithAHoleIsScoredWithItsHole) {
   const PolygonMesh block =
       PolyhedraToMesh({Moved(MakeBox({6, 4, 3}), {5, 4, 1.5})});
   EXPECT_EQ(ScoreSolid(mesh, block).common_volume, 0.0);
+}
+
+// Two boxes sharing an edge: the solid's boundary has a copy of that
+// edge's two points per box, so every edge is run once each way (a
+// manifold mesh), and its volume is both boxes'.
+TEST(NefSolid, BoundaryOfASolidTouchingItselfIsManifold) {
+  const Polyhedron box = MakeBox({2, 2, 2});
+  const solid::NefSolid both = solid::NefSolid::FromClosedSoup(
+      solid::TriangleSoup(PolyhedraToMesh({box, Moved(box, {2, 2, 0})})));
+  const solid::Soup boundary = both.Boundary();
+  EXPECT_EQ(boundary.points.size(), 16u);
+  std::map<std::pair<std::size_t, std::size_t>, int> runs;
+  for (const auto& loop : boundary.polygons) {
+    for (size_t k = 0; k < loop.size(); ++k) {
+      ++runs[{loop[k], loop[(k + 1) % loop.size()]}];
+    }
+  }
+  for (const auto& [edge, count] : runs) {
+    EXPECT_EQ(count, 1);
+    EXPECT_EQ(runs.count({edge.second, edge.first}), 1u);
+  }
+  EXPECT_EQ(solid::SoupVolume(boundary), 16);
 }
 
 TEST(ScoreSolid, BoxAgainstItselfAndAgainstAHalf) {
