@@ -12,6 +12,7 @@
 #include "rangebrep/mesh.h"
 #include "rangebrep/point_grid.h"
 #include "rangebrep/segment.h"
+#include "rangebrep/solid.h"
 
 namespace rangebrep::cli {
 
@@ -45,6 +46,14 @@ void RemoveWritten(const std::vector<std::string>& written);
 void WriteMeshFile(const std::string& path, const PolygonMesh& mesh);
 bool IsMeshPath(const std::string& path);
 bool EndsWith(const std::string& s, const std::string& suffix);
+
+// The view-solid flags reconstruct --solid and fuse share.
+struct ViewSolidFlags {
+  bool no_support = false;
+  int unexplained_min_pixels = ViewSolidOptions().unexplained_min_pixels;
+  // Into options: --no-support, and 0 unexplained pixels for none swept.
+  void ApplyTo(ViewSolidOptions* options) const;
+};
 
 }  // namespace rangebrep::cli
 

@@ -70,4 +70,12 @@ void WriteMeshFile(const std::string& path, const PolygonMesh& mesh) {
   }
 }
 
+void ViewSolidFlags::ApplyTo(ViewSolidOptions* options) const {
+  options->find_support = !no_support;
+  options->sweep_unexplained = unexplained_min_pixels > 0;
+  if (unexplained_min_pixels > 0) {
+    options->unexplained_min_pixels = unexplained_min_pixels;
+  }
+}
+
 }  // namespace rangebrep::cli

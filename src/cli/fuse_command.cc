@@ -20,8 +20,7 @@ void RegisterFuse(CLI::App& app) {
     std::string nef;
     std::string json;
     FuseOptions options;
-    bool no_support = false;
-    int unexplained_min_pixels = ViewSolidOptions().unexplained_min_pixels;
+    ViewSolidFlags flags;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -43,7 +42,7 @@ void RegisterFuse(CLI::App& app) {
                   "widen each view's faces by this many pixels beyond their "
                   "jump edges")
       ->capture_default_str();
-  sub->add_flag("--no-support", args->no_support,
+  sub->add_flag("--no-support", args->flags.no_support,
                 "no support plane (floor) closes the views' solids");
   sub->add_option("--disagreement", args->options.disagreement_sigmas,
                   "a view whose shared faces lie off the other views' planes "
@@ -52,7 +51,8 @@ void RegisterFuse(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--keep-disagreeing", args->options.keep_disagreeing,
                 "keep views that disagree in the solid (still reported)");
-  sub->add_option("--unexplained-min-pixels", args->unexplained_min_pixels,
+  sub->add_option("--unexplained-min-pixels",
+                  args->flags.unexplained_min_pixels,
                   "sweep measured pixels no face explains, in groups of at "
                   "least this many (0: not at all)")
       ->check(CLI::NonNegativeNumber)
@@ -65,11 +65,7 @@ void RegisterFuse(CLI::App& app) {
     if (!args->output.empty() && !IsMeshPath(args->output)) {
       throw std::invalid_argument("fuse: -o must end in .off or .ply");
     }
-    args->options.solid.find_support = !args->no_support;
-    args->options.solid.sweep_unexplained = args->unexplained_min_pixels > 0;
-    if (args->unexplained_min_pixels > 0) {
-      args->options.solid.unexplained_min_pixels = args->unexplained_min_pixels;
-    }
+    args->flags.ApplyTo(&args->options.solid);
     args->options.solid.keep_nef = !args->nef.empty();
     args->options.Check();
     for (const std::string* path : {&args->output, &args->nef, &args->json}) {

@@ -34,8 +34,7 @@ void RegisterReconstruct(CLI::App& app) {
     std::string solid;
     std::string nef;
     ViewSolidOptions solid_options;
-    bool no_support = false;
-    int unexplained_min_pixels = ViewSolidOptions().unexplained_min_pixels;
+    ViewSolidFlags flags;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -70,10 +69,11 @@ void RegisterReconstruct(CLI::App& app) {
                   "with --solid: widen faces by this many pixels beyond their "
                   "jump edges (where the true outline may lie)")
       ->capture_default_str();
-  sub->add_flag("--no-support", args->no_support,
+  sub->add_flag("--no-support", args->flags.no_support,
                 "with --solid: sweep every face; no support plane (floor, "
                 "table) closes the objects");
-  sub->add_option("--unexplained-min-pixels", args->unexplained_min_pixels,
+  sub->add_option("--unexplained-min-pixels",
+                  args->flags.unexplained_min_pixels,
                   "with --solid: sweep measured pixels no face explains, in "
                   "groups of at least this many (0: not at all)")
       ->check(CLI::NonNegativeNumber)
@@ -94,17 +94,13 @@ void RegisterReconstruct(CLI::App& app) {
     }
     if (args->solid.empty() &&
         (!args->nef.empty() || args->solid_options.far_z != 0.0 ||
-         args->no_support || sub->count("--jump-margin") > 0 ||
+         args->flags.no_support || sub->count("--jump-margin") > 0 ||
          sub->count("--unexplained-min-pixels") > 0)) {
       throw std::invalid_argument(
           "reconstruct: --nef, --far, --jump-margin, --no-support and "
           "--unexplained-min-pixels need --solid");
     }
-    args->solid_options.find_support = !args->no_support;
-    args->solid_options.sweep_unexplained = args->unexplained_min_pixels > 0;
-    if (args->unexplained_min_pixels > 0) {
-      args->solid_options.unexplained_min_pixels = args->unexplained_min_pixels;
-    }
+    args->flags.ApplyTo(&args->solid_options);
     args->solid_options.keep_nef = !args->nef.empty();
     args->solid_options.Check();
     if (!(args->solid_options.far_z >= 0.0)) {
