@@ -54,9 +54,10 @@ void BM_ViewSolid(benchmark::State& state) {
   }
 }
 
-// Six views' solids and their intersection, from their B-reps; the
+// Six views' solids and their intersection, from their B-reps; the first
 // argument is unexplained_min_pixels (0: the pixels the B-reps leave
-// unexplained are not swept).
+// unexplained are not swept), the second whether faces of one plane are
+// merged (FuseOptions::merge_faces).
 void BM_FuseReconstructed(benchmark::State& state) {
   const auto* views = Views();
   if (views == nullptr) {
@@ -64,6 +65,7 @@ void BM_FuseReconstructed(benchmark::State& state) {
     return;
   }
   FuseOptions options;
+  options.merge_faces = state.range(1) != 0;
   options.solid.sweep_unexplained = state.range(0) != 0;
   if (state.range(0) > 0) {
     options.solid.unexplained_min_pixels = static_cast<int>(state.range(0));
@@ -87,10 +89,12 @@ BENCHMARK(BM_ViewSolid)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FuseReconstructed)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
-    ->Arg(0)
-    ->Arg(6)
-    ->Arg(12)
-    ->Arg(20);
+    ->ArgNames({"min_pixels", "merge"})
+    ->Args({0, 1})
+    ->Args({6, 1})
+    ->Args({12, 0})
+    ->Args({12, 1})
+    ->Args({20, 1});
 BENCHMARK(BM_Fuse)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace

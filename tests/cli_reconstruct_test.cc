@@ -292,12 +292,30 @@ TEST(FuseCli, FusesTheSharedViewsAndRefusesBadPoses) {
   EXPECT_NE(result.output.find("6 views fused"), std::string::npos);
   const nlohmann::json json = nlohmann::json::parse(ReadText(dir / "box.json"));
   EXPECT_EQ(json["views"].size(), 6u);
-  // Every view carved some face of the fused solid.
+  // The box's B-rep: its six faces (each view's planes of a face merged),
+  // twelve edges with a face on each side, eight corners. Every view saw
+  // some face, and the top is seen by all (they look down on it); the
+  // bottom is the floor's.
+  EXPECT_NE(result.output.find("6 faces, 12 edges, 8 vertices"),
+            std::string::npos)
+      << result.output;
+  EXPECT_EQ(json["merged_planes"], 6);
+  EXPECT_EQ(json["unmerged_parts"], 0);
+  ASSERT_EQ(json["faces"].size(), 6u);
+  for (const auto& edge : json["edges"]) {
+    EXPECT_EQ(edge["faces_left"].size(), 1u);
+    EXPECT_EQ(edge["faces_right"].size(), 1u);
+  }
   std::set<int> seeing;
+  int seen_by_all = 0, floor = 0;
   for (const auto& face : json["faces"]) {
     for (const auto& view : face["seen_by"]) seeing.insert(view.get<int>());
+    seen_by_all += face["seen_by"].size() == 6u;
+    floor += face["support_of"].size() == 6u && face["seen_by"].empty();
   }
   EXPECT_EQ(seeing, (std::set<int>{0, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(seen_by_all, 1);
+  EXPECT_EQ(floor, 1);
   result = RunCli("eval --solid " + Quote(dir / "box.ply") + " " +
                   Quote(shared + "/multiview/mv_box.object.off"));
   ASSERT_EQ(result.status, 0) << result.output;

@@ -88,10 +88,17 @@ Camera Kinect() {
 }
 
 // Fused, closed, outward, scored: the targets are IoU at least
-// 0.95 and at least 0.98 of the object inside.
+// 0.95 and at least 0.98 of the object inside. The fused B-rep has the
+// object's faces, one per plane (each view's planes of a face merged), and
+// each one seen by some view.
 SolidScore FuseAndScore(const std::vector<ReconstructedView>& views,
-                        const Polyhedron& object) {
+                        const Polyhedron& object, size_t faces) {
   const FusedSolid fused = FuseReconstructed(views);
+  EXPECT_EQ(fused.faces.size(), faces);
+  EXPECT_EQ(fused.unmerged_parts, 0);
+  for (const FusedFace& face : fused.faces) {
+    EXPECT_NE(face.seen_by.empty(), face.support_of.empty());
+  }
   EXPECT_EQ(fused.views.size(), views.size());
   for (const FusedView& view : fused.views) {
     EXPECT_FALSE(view.disagrees) << view.depth_path;
@@ -131,7 +138,7 @@ void ExpectTargets(const SolidScore& score) {
 TEST(FusedSynth, LPrismFromSixOrthographicViews) {
   ExpectTargets(FuseAndScore(
       ViewsAround(OrthographicScene(LPrism()), 6, 45.0, 500.0, {0, 0, 20}),
-      LPrism()));
+      LPrism(), 8));
 }
 
 TEST(FusedSynth, RotatedBoxFromFivePinholeViews) {
@@ -144,7 +151,7 @@ TEST(FusedSynth, RotatedBoxFromFivePinholeViews) {
       TransformPolyhedron(MakeBox({80, 60, 50}), turn, {0, 0, 25});
   scene.objects = {box};
   ExpectTargets(
-      FuseAndScore(ViewsAround(scene, 5, 40.0, 450.0, {0, 0, 25}), box));
+      FuseAndScore(ViewsAround(scene, 5, 40.0, 450.0, {0, 0, 25}), box, 6));
 }
 
 // A pyramid's faces are seen obliquely from every side: where a view's
@@ -155,7 +162,7 @@ TEST(FusedSynth, PyramidFromEightOrthographicViews) {
       {{-50, -40, 0}, {50, -40, 0}, {50, 40, 0}, {-50, 40, 0}, {5, 0, 70}});
   ExpectTargets(FuseAndScore(
       ViewsAround(OrthographicScene(pyramid), 8, 50.0, 500.0, {0, 0, 25}),
-      pyramid));
+      pyramid, 5));
 }
 
 // A view whose pose is turned by 0.3 degree about its camera's centre: its

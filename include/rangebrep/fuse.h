@@ -29,6 +29,14 @@ struct FuseOptions {
   // object to 0.988.
   double disagreement_sigmas = 1.0;
   bool keep_disagreeing = false;
+  // Faces of one plane, seen from several views, made one face: where the
+  // intersection's facets that share an edge have normals within
+  // merge_max_angle_deg of their group's, one consensus plane replaces
+  // theirs (the cells of an arrangement of the planes that lie in the
+  // intersection make the fused solid). A part whose volume that would
+  // change by more than 1% is left as the intersection made it.
+  bool merge_faces = true;
+  double merge_max_angle_deg = 3.0;
   void Check() const;  // throws std::invalid_argument naming the field
 };
 
@@ -71,6 +79,10 @@ struct FusedSolid {
   std::vector<FusedEdge> edges;
   std::string nef;  // CGAL Nef_polyhedron_3 text, exact (if keep_nef)
   double volume = 0.0;
+  // Consensus planes that replaced several facets' planes, and connected
+  // parts left unmerged (FuseOptions::merge_faces).
+  int merged_planes = 0;
+  int unmerged_parts = 0;
   std::vector<FusedView> views;
   double fuse_milliseconds = 0.0;  // the intersections and the B-rep
   PolygonMesh Mesh() const;

@@ -21,6 +21,7 @@ void RegisterFuse(CLI::App& app) {
     std::string json;
     FuseOptions options;
     ViewSolidFlags flags;
+    bool no_merge = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -51,6 +52,14 @@ void RegisterFuse(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--keep-disagreeing", args->options.keep_disagreeing,
                 "keep views that disagree in the solid (still reported)");
+  sub->add_flag("--no-merge", args->no_merge,
+                "leave the faces of one plane seen from several views as the "
+                "intersection makes them (one facet per view's plane)");
+  sub->add_option("--merge-angle", args->options.merge_max_angle_deg,
+                  "facets sharing an edge whose normals are within this many "
+                  "degrees of their group's are made one face")
+      ->check(CLI::Range(0.0, 89.0))
+      ->capture_default_str();
   sub->add_option("--unexplained-min-pixels",
                   args->flags.unexplained_min_pixels,
                   "sweep measured pixels no face explains, in groups of at "
@@ -66,6 +75,7 @@ void RegisterFuse(CLI::App& app) {
       throw std::invalid_argument("fuse: -o must end in .off or .ply");
     }
     args->flags.ApplyTo(&args->options.solid);
+    args->options.merge_faces = !args->no_merge;
     args->options.solid.keep_nef = !args->nef.empty();
     args->options.Check();
     for (const std::string* path : {&args->output, &args->nef, &args->json}) {
@@ -102,6 +112,13 @@ void RegisterFuse(CLI::App& app) {
         args->poses.c_str(), solid.views.size(), solid.faces.size(),
         solid.edges.size(), solid.vertices.size(), solid.volume, views_ms,
         solid.fuse_milliseconds);
+    if (solid.unmerged_parts > 0) {
+      std::fprintf(stderr,
+                   "rangebrep: warning: %d part(s) of the solid left with "
+                   "their faces unmerged: merging would change their volume "
+                   "by more than 1%%\n",
+                   solid.unmerged_parts);
+    }
     for (const FusedView& view : solid.views) {
       if (!view.disagrees) continue;
       std::fprintf(

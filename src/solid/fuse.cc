@@ -5,14 +5,17 @@
 // view carves away what it saw to be empty.
 #include "rangebrep/fuse.h"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 
 #include "geom/cgal_lock.h"
 #include "geom/exact_geometry.h"
+#include "solid/face_merge.h"
 #include "solid/nef_solid.h"
 #include "solid/view_agreement.h"
 
@@ -66,6 +69,30 @@ bool OnAnyPlane(const std::vector<Plane3>& planes,
   return false;
 }
 
+// The views whose measured planes a polygon lies on: a face of its B-rep
+// (seen) or its support plane.
+struct Measured {
+  std::vector<int> seen_by;
+  std::vector<int> support_of;
+};
+
+Measured MeasuredBy(const std::vector<ViewPlanes>& planes,
+                    const solid::Soup& soup,
+                    const std::vector<std::size_t>& polygon) {
+  std::vector<Point3> corners;
+  for (std::size_t v : polygon) corners.push_back(soup.points[v]);
+  Measured out;
+  for (size_t k = 0; k < planes.size(); ++k) {
+    if (OnAnyPlane(planes[k].seen, corners)) {
+      out.seen_by.push_back(static_cast<int>(k));
+    }
+    if (OnAnyPlane(planes[k].support, corners)) {
+      out.support_of.push_back(static_cast<int>(k));
+    }
+  }
+  return out;
+}
+
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(
              std::chrono::steady_clock::now() - start)
@@ -80,6 +107,10 @@ void FuseOptions::Check() const {
   if (!(disagreement_sigmas > 0.0)) {
     throw std::invalid_argument(
         "fuse options: disagreement_sigmas must be > 0");
+  }
+  if (!(merge_max_angle_deg >= 0.0 && merge_max_angle_deg < 90.0)) {
+    throw std::invalid_argument(
+        "fuse options: merge_max_angle_deg must be in [0, 90)");
   }
 }
 
@@ -126,9 +157,12 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
   }
   solid::AgreementOptions agreement;
   agreement.disagreement_sigmas = fuse_options.disagreement_sigmas;
-  const std::vector<solid::ViewAgreement> agree =
-      solid::JudgeAgreement(solid::WorldFaces(breps, poses),
-                            static_cast<int>(views.size()), agreement);
+  const std::vector<solid::WorldFace> world_faces =
+      solid::WorldFaces(breps, poses);
+  const std::vector<solid::ViewAgreement> agree = solid::JudgeAgreement(
+      world_faces, static_cast<int>(views.size()), agreement);
+  // Of the views used: faces of their objects, and their support faces.
+  std::vector<solid::WorldFace> object_faces, support_faces;
   std::vector<NefSolid> solids;
   std::vector<ViewPlanes> planes;
   for (size_t v = 0; v < views.size(); ++v) {
@@ -158,6 +192,14 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
                            r(2, 0), r(2, 1), r(2, 2)},
                           {t.x(), t.y(), t.z()}));
     planes.push_back(WorldPlanes(view.brep, report.objects, view.pose));
+    for (const solid::WorldFace& face : world_faces) {
+      if (face.view != static_cast<int>(v)) continue;
+      if (face.face == report.objects.support_face) {
+        support_faces.push_back(face);
+      } else if (report.objects.object_of_face[face.face] >= 0) {
+        object_faces.push_back(face);
+      }
+    }
     summary.objects = report.objects.objects;
     summary.support = report.objects.support_face >= 0;
     summary.milliseconds = view.milliseconds + MsSince(start);
@@ -175,8 +217,40 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
     if (solids.size() % 2 == 1) next.push_back(solids.back());
     solids = std::move(next);
   }
-  const NefSolid& fused = solids[0];
-  const solid::Soup boundary = fused.Boundary();
+  const NefSolid& intersection = solids[0];
+  const solid::Soup cut = intersection.Boundary();
+  std::vector<Measured> cut_by;
+  std::vector<bool> cut_measured;
+  for (const auto& polygon : cut.polygons) {
+    cut_by.push_back(MeasuredBy(planes, cut, polygon));
+    cut_measured.push_back(!cut_by.back().seen_by.empty() ||
+                           !cut_by.back().support_of.empty());
+  }
+  NefSolid fused = intersection;
+  solid::Soup boundary = cut;
+  std::vector<solid::MergedPlane> merged;
+  if (fuse_options.merge_faces) {
+    solid::FaceMergeOptions merge_options;
+    merge_options.max_angle_deg = fuse_options.merge_max_angle_deg;
+    // Faces of one plane apart: within three times the views' typical
+    // noise (the median over their objects' faces).
+    std::vector<double> noise;
+    for (const solid::WorldFace& face : object_faces) {
+      noise.push_back(face.noise);
+    }
+    if (!noise.empty()) {
+      std::nth_element(noise.begin(), noise.begin() + noise.size() / 2,
+                       noise.end());
+      merge_options.max_offset = 3.0 * noise[noise.size() / 2];
+    }
+    solid::FaceMerge merge = solid::MergeFacesOnOnePlane(
+        intersection, cut, cut_measured, merge_options);
+    fused = merge.solid;
+    merged = std::move(merge.planes);
+    out.merged_planes = static_cast<int>(merged.size());
+    out.unmerged_parts = merge.parts_kept;
+    boundary = fused.Boundary();
+  }
   out.vertices = solid::RoundedMesh(boundary).vertices;
   for (const Point3& p : boundary.points) {
     out.exact_vertices.push_back({geom::ExactString(p.x()),
@@ -192,14 +266,39 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
       face.vertices.push_back(static_cast<int>(v));
       corners.push_back(boundary.points[v]);
     }
-    for (size_t k = 0; k < planes.size(); ++k) {
-      if (OnAnyPlane(planes[k].seen, corners)) {
-        face.seen_by.push_back(static_cast<int>(k));
-      }
-      if (OnAnyPlane(planes[k].support, corners)) {
-        face.support_of.push_back(static_cast<int>(k));
+    Measured by = MeasuredBy(planes, boundary, polygon);
+    Plane3 plane;
+    if (solid::LoopPlane(corners, &plane)) {
+      for (const solid::MergedPlane& m : merged) {
+        if (m.plane != plane && m.plane != plane.opposite()) continue;
+        // Merged: measured by the views its facets were measured by.
+        std::set<int> seen, support;
+        for (std::size_t g : m.polygons) {
+          seen.insert(cut_by[g].seen_by.begin(), cut_by[g].seen_by.end());
+          support.insert(cut_by[g].support_of.begin(),
+                         cut_by[g].support_of.end());
+        }
+        by.seen_by.assign(seen.begin(), seen.end());
+        by.support_of.assign(support.begin(), support.end());
+        break;
       }
     }
+    // Seen: by the views whose planes make it, and by those with a face on
+    // it (a merged face's plane is none of the views').
+    std::vector<Eigen::Vector3d> xyz;
+    for (std::size_t v : polygon) xyz.push_back(out.vertices[v]);
+    std::set<int> seen(by.seen_by.begin(), by.seen_by.end());
+    for (int v : solid::ViewsOnPolygon(object_faces, xyz,
+                                       fuse_options.merge_max_angle_deg)) {
+      seen.insert(v);
+    }
+    face.seen_by.assign(seen.begin(), seen.end());
+    std::set<int> support(by.support_of.begin(), by.support_of.end());
+    for (int v : solid::SupportsUnderPolygon(
+             support_faces, xyz, fuse_options.merge_max_angle_deg)) {
+      support.insert(v);
+    }
+    face.support_of.assign(support.begin(), support.end());
     out.faces.push_back(face);
     for (size_t k = 0; k < polygon.size(); ++k) {
       const int a = static_cast<int>(polygon[k]);
@@ -224,6 +323,8 @@ std::string FusedSolidToJson(const FusedSolid& solid, int indent) {
   Json j;
   j["frame"] = "world";
   j["volume"] = solid.volume;
+  j["merged_planes"] = solid.merged_planes;
+  j["unmerged_parts"] = solid.unmerged_parts;
   Json vertices = Json::array();
   for (size_t v = 0; v < solid.vertices.size(); ++v) {
     const Eigen::Vector3d& p = solid.vertices[v];

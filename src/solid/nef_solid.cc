@@ -407,6 +407,27 @@ FT NefSolid::Volume() const {
   return FT(SixVolume(soup) / 6);
 }
 
+std::vector<bool> NefSolid::Contains(const std::vector<Point3>& points) const {
+  std::vector<bool> out;
+  for (const Point3& p : points) {
+    const Nef::Object_handle located = impl_->nef.locate(p);
+    Nef::Volume_const_handle volume;
+    Nef::Halffacet_const_handle facet;
+    Nef::Halfedge_const_handle edge;
+    Nef::Vertex_const_handle vertex;
+    if (CGAL::assign(volume, located)) {
+      out.push_back(volume->mark());
+    } else if (CGAL::assign(facet, located)) {
+      out.push_back(facet->mark());
+    } else if (CGAL::assign(edge, located)) {
+      out.push_back(edge->mark());
+    } else {
+      out.push_back(CGAL::assign(vertex, located) && vertex->mark());
+    }
+  }
+  return out;
+}
+
 std::string NefSolid::Text() const {
   std::ostringstream text;
   Nef copy = impl_->nef;  // CGAL's writer takes a non-const one

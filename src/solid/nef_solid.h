@@ -52,6 +52,8 @@ class NefSolid {
   NefSolid Transformed(const std::array<double, 9>& rotation,
                        const std::array<double, 3>& translation) const;
   FT Volume() const;
+  // Whether each point lies in the solid (or on its boundary), exactly.
+  std::vector<bool> Contains(const std::vector<Point3>& points) const;
   // The boundary: per bounded volume, its outer shell, outward; facets with
   // holes triangulated (CGAL's convert_nef_polyhedron_to_polygon_soup).
   Soup Boundary() const;

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 namespace rangebrep::solid {
 
@@ -115,6 +116,67 @@ std::vector<ViewAgreement> JudgeAgreement(const std::vector<WorldFace>& faces,
     ++disagreeing;
   }
   return out;
+}
+
+std::vector<int> ViewsOnPolygon(const std::vector<WorldFace>& faces,
+                                const std::vector<Eigen::Vector3d>& corners,
+                                double max_angle_deg) {
+  Eigen::Vector3d newell = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < corners.size(); ++k) {
+    newell += corners[k].cross(corners[(k + 1) % corners.size()]);
+  }
+  std::set<int> views;
+  if (!(newell.norm() > 0)) return {};
+  const Eigen::Vector3d normal = newell.normalized();
+  // In-plane axes, for an even-odd test of the centroid's projection.
+  const Eigen::Vector3d u = normal.unitOrthogonal();
+  const Eigen::Vector3d w = normal.cross(u);
+  const double cos_max = std::cos(max_angle_deg * M_PI / 180.0);
+  for (const WorldFace& face : faces) {
+    if (face.normal.dot(normal) < cos_max) continue;
+    const Eigen::Vector3d to = face.centroid - corners[0];
+    if (std::abs(to.dot(normal)) >
+        3.0 * face.noise + 0.05 * std::sqrt(face.area)) {
+      continue;
+    }
+    const double x = to.dot(u), y = to.dot(w);
+    bool inside = false;
+    for (size_t k = 0, j = corners.size() - 1; k < corners.size(); j = k++) {
+      const Eigen::Vector3d a = corners[k] - corners[0];
+      const Eigen::Vector3d b = corners[j] - corners[0];
+      const double ay = a.dot(w), by = b.dot(w);
+      if ((ay > y) != (by > y) &&
+          x < (b.dot(u) - a.dot(u)) * (y - ay) / (by - ay) + a.dot(u)) {
+        inside = !inside;
+      }
+    }
+    if (inside) views.insert(face.view);
+  }
+  return {views.begin(), views.end()};
+}
+
+std::vector<int> SupportsUnderPolygon(
+    const std::vector<WorldFace>& supports,
+    const std::vector<Eigen::Vector3d>& corners, double max_angle_deg) {
+  Eigen::Vector3d newell = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < corners.size(); ++k) {
+    newell += corners[k].cross(corners[(k + 1) % corners.size()]);
+    mean += corners[k];
+  }
+  if (!(newell.norm() > 0)) return {};
+  mean /= static_cast<double>(corners.size());
+  const double size = std::sqrt(0.5 * newell.norm());
+  const double cos_max = std::cos(max_angle_deg * M_PI / 180.0);
+  std::set<int> views;
+  for (const WorldFace& support : supports) {
+    if (-support.normal.dot(newell.normalized()) < cos_max) continue;
+    if (std::abs(support.normal.dot(mean) + support.d) <=
+        3.0 * support.noise + 0.05 * size) {
+      views.insert(support.view);
+    }
+  }
+  return {views.begin(), views.end()};
 }
 
 }  // namespace rangebrep::solid

@@ -56,6 +56,22 @@ std::vector<ViewAgreement> JudgeAgreement(const std::vector<WorldFace>& faces,
                                           int views,
                                           const AgreementOptions& options);
 
+// The views with a face among faces that lies on the polygon of corners
+// (world frame, CCW seen from outside): its normal within max_angle_deg of
+// the polygon's, its centroid within three times its noise plus 5% of its
+// size of the polygon's plane and, along the plane, inside the polygon.
+std::vector<int> ViewsOnPolygon(const std::vector<WorldFace>& faces,
+                                const std::vector<Eigen::Vector3d>& corners,
+                                double max_angle_deg);
+
+// The views whose support face among supports (floors, normals up out of
+// them) the polygon closes an object on: normals opposite within
+// max_angle_deg, and the polygon's centroid within three times the
+// support's noise plus 5% of the polygon's size of the support's plane.
+std::vector<int> SupportsUnderPolygon(
+    const std::vector<WorldFace>& supports,
+    const std::vector<Eigen::Vector3d>& corners, double max_angle_deg);
+
 }  // namespace rangebrep::solid
 
 #endif  // RANGEBREP_SOLID_VIEW_AGREEMENT_H_
