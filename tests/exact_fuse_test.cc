@@ -135,5 +135,61 @@ TEST(Fuse, LPrismFromEightViewsIsExactlyTheLPrism) {
   for (const FusedFace& face : fused.faces) EXPECT_FALSE(face.seen_by.empty());
 }
 
+// A 20 x 20 x 20 box on a 60 x 60 x 20 one: the lower one's top is a face
+// with a hole (the upper one's foot).
+Polyhedron BoxOnABox() {
+  Polyhedron p;
+  for (int z : {0, 20}) {
+    p.vertices.insert(p.vertices.end(),
+                      {{0, 0, z}, {60, 0, z}, {60, 60, z}, {0, 60, z}});
+  }
+  for (int z : {20, 40}) {
+    p.vertices.insert(p.vertices.end(),
+                      {{20, 20, z}, {40, 20, z}, {40, 40, z}, {20, 40, z}});
+  }
+  p.faces = {{{0, 3, 2, 1}, {}},     {{0, 1, 5, 4}, {}},
+             {{1, 2, 6, 5}, {}},     {{2, 3, 7, 6}, {}},
+             {{3, 0, 4, 7}, {}},     {{4, 5, 6, 7}, {{8, 11, 10, 9}}},
+             {{8, 9, 13, 12}, {}},   {{9, 10, 14, 13}, {}},
+             {{10, 11, 15, 14}, {}}, {{11, 8, 12, 15}, {}},
+             {{12, 13, 14, 15}, {}}};
+  CheckPolyhedron(p);
+  return p;
+}
+
+// Its fused B-rep has the face with its hole as one face of two loops.
+TEST(Fuse, BoxOnABoxGivesOneFaceWithAHole) {
+  const Polyhedron object = BoxOnABox();
+  const FusedSolid fused =
+      FuseReconstructed(FromEightCorners(object, {30, 30}));
+  EXPECT_EQ(fused.volume, 60.0 * 60.0 * 20.0 + 20.0 * 20.0 * 20.0);
+  EXPECT_EQ(ExactCorners(fused), IntegerCorners(object));
+  ASSERT_EQ(fused.faces.size(), 11u);
+  EXPECT_EQ(fused.edges.size(), 24u);
+  int with_hole = 0;
+  for (const FusedFace& face : fused.faces) {
+    EXPECT_FALSE(face.seen_by.empty());
+    if (face.holes.empty()) continue;
+    ++with_hole;
+    ASSERT_EQ(face.holes.size(), 1u);
+    EXPECT_EQ(face.vertices.size(), 4u);
+    EXPECT_EQ(face.holes[0].size(), 4u);
+    for (int v : face.vertices) EXPECT_EQ(fused.vertices[v].z(), 20.0);
+    for (int v : face.holes[0]) {
+      EXPECT_EQ(fused.vertices[v].z(), 20.0);
+      EXPECT_GE(fused.vertices[v].x(), 20.0);
+      EXPECT_LE(fused.vertices[v].x(), 40.0);
+    }
+  }
+  EXPECT_EQ(with_hole, 1);
+  for (const FusedEdge& edge : fused.edges) {
+    EXPECT_EQ(edge.faces_left.size(), 1u);
+    EXPECT_EQ(edge.faces_right.size(), 1u);
+  }
+  // The mesh: the same solid, its face with a hole in simple polygons.
+  EXPECT_GT(fused.polygons.size(), fused.faces.size());
+  EXPECT_EQ(ScoreSolid(fused.Mesh(), PolyhedraToMesh({object})).iou, 1.0);
+}
+
 }  // namespace
 }  // namespace rangebrep

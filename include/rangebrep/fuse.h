@@ -41,7 +41,8 @@ struct FuseOptions {
 };
 
 struct FusedFace {
-  std::vector<int> vertices;  // CCW seen from outside
+  std::vector<int> vertices;            // its outer loop, CCW seen from outside
+  std::vector<std::vector<int>> holes;  // its inner loops, CW
   // Views whose reconstructed faces lie on this face's plane (exactly), and
   // views whose support plane it lies on (the floor closing the object).
   std::vector<int> seen_by;
@@ -76,7 +77,9 @@ struct FusedSolid {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<std::string, 3>> exact_vertices;  // rationals
   std::vector<FusedFace> faces;
-  std::vector<FusedEdge> edges;
+  std::vector<FusedEdge> edges;  // of the faces' loops
+  // The faces as simple polygons (those with holes triangulated): Mesh().
+  std::vector<std::vector<int>> polygons;
   std::string nef;  // CGAL Nef_polyhedron_3 text, exact (if keep_nef)
   double volume = 0.0;
   // Consensus planes that replaced several facets' planes, and connected
@@ -108,9 +111,9 @@ struct ReconstructedView {
 FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
                              const FuseOptions& options = {});
 
-// The fused B-rep as JSON: vertices (xyz, exact), faces (loop, seen_by,
-// support_of), edges (vertices, faces on each side), views (depth file,
-// faces, objects, support found, milliseconds, shared faces, offset in
+// The fused B-rep as JSON: vertices (xyz, exact), faces (loop, holes,
+// seen_by, support_of), edges (vertices, faces on each side), views (depth
+// file, faces, objects, support found, milliseconds, shared faces, offset in
 // noise units, disagrees, used).
 std::string FusedSolidToJson(const FusedSolid& solid, int indent = 1);
 

@@ -15,6 +15,7 @@
 
 #include "geom/cgal_lock.h"
 #include "geom/exact_geometry.h"
+#include "solid/face_loops.h"
 #include "solid/face_merge.h"
 #include "solid/nef_solid.h"
 #include "solid/view_agreement.h"
@@ -117,7 +118,7 @@ void FuseOptions::Check() const {
 PolygonMesh FusedSolid::Mesh() const {
   PolygonMesh mesh;
   mesh.vertices = vertices;
-  for (const FusedFace& face : faces) mesh.faces.push_back(face.vertices);
+  mesh.faces = polygons;
   return mesh;
 }
 
@@ -257,16 +258,20 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
                                   geom::ExactString(p.y()),
                                   geom::ExactString(p.z())});
   }
+  for (const auto& polygon : boundary.polygons) {
+    out.polygons.emplace_back(polygon.begin(), polygon.end());
+  }
   std::map<std::pair<int, int>, int> edge_of;
-  for (size_t f = 0; f < boundary.polygons.size(); ++f) {
-    const auto& polygon = boundary.polygons[f];
+  for (const solid::LoopFace& loops : solid::FacesOfBoundary(boundary)) {
+    const int f = static_cast<int>(out.faces.size());
     FusedFace face;
-    std::vector<Point3> corners;
-    for (std::size_t v : polygon) {
-      face.vertices.push_back(static_cast<int>(v));
-      corners.push_back(boundary.points[v]);
+    face.vertices.assign(loops.outer.begin(), loops.outer.end());
+    for (const auto& hole : loops.holes) {
+      face.holes.emplace_back(hole.begin(), hole.end());
     }
-    Measured by = MeasuredBy(planes, boundary, polygon);
+    Measured by = MeasuredBy(planes, boundary, loops.outer);
+    std::vector<Point3> corners;
+    for (std::size_t v : loops.outer) corners.push_back(boundary.points[v]);
     Plane3 plane;
     if (solid::LoopPlane(corners, &plane)) {
       for (const solid::MergedPlane& m : merged) {
@@ -286,7 +291,7 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
     // Seen: by the views whose planes make it, and by those with a face on
     // it (a merged face's plane is none of the views').
     std::vector<Eigen::Vector3d> xyz;
-    for (std::size_t v : polygon) xyz.push_back(out.vertices[v]);
+    for (std::size_t v : loops.outer) xyz.push_back(out.vertices[v]);
     std::set<int> seen(by.seen_by.begin(), by.seen_by.end());
     for (int v : solid::ViewsOnPolygon(object_faces, xyz,
                                        fuse_options.merge_max_angle_deg)) {
@@ -299,18 +304,21 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
       support.insert(v);
     }
     face.support_of.assign(support.begin(), support.end());
-    out.faces.push_back(face);
-    for (size_t k = 0; k < polygon.size(); ++k) {
-      const int a = static_cast<int>(polygon[k]);
-      const int b = static_cast<int>(polygon[(k + 1) % polygon.size()]);
-      const auto key = std::minmax(a, b);
-      auto [it, added] =
-          edge_of.emplace(key, static_cast<int>(out.edges.size()));
-      if (added) out.edges.push_back({key.first, key.second, {}, {}});
-      FusedEdge& edge = out.edges[it->second];
-      (a == edge.v0 ? edge.faces_left : edge.faces_right)
-          .push_back(static_cast<int>(f));
+    std::vector<const std::vector<int>*> all_loops = {&face.vertices};
+    for (const auto& hole : face.holes) all_loops.push_back(&hole);
+    for (const std::vector<int>* loop : all_loops) {
+      for (size_t k = 0; k < loop->size(); ++k) {
+        const int a = (*loop)[k];
+        const int b = (*loop)[(k + 1) % loop->size()];
+        const auto key = std::minmax(a, b);
+        auto [it, added] =
+            edge_of.emplace(key, static_cast<int>(out.edges.size()));
+        if (added) out.edges.push_back({key.first, key.second, {}, {}});
+        FusedEdge& edge = out.edges[it->second];
+        (a == edge.v0 ? edge.faces_left : edge.faces_right).push_back(f);
+      }
     }
+    out.faces.push_back(std::move(face));
   }
   out.volume = geom::RoundToNearest(solid::SoupVolume(boundary));
   if (options.keep_nef) out.nef = fused.Text();
@@ -335,6 +343,7 @@ std::string FusedSolidToJson(const FusedSolid& solid, int indent) {
   Json faces = Json::array();
   for (const FusedFace& face : solid.faces) {
     faces.push_back({{"loop", face.vertices},
+                     {"holes", face.holes},
                      {"seen_by", face.seen_by},
                      {"support_of", face.support_of}});
   }
