@@ -93,6 +93,28 @@ TEST(Fuse, BoxFromEightViewsIsExactlyTheBox) {
   EXPECT_EQ(fused.edges.size(), 12u);
 }
 
+// Three of those views suffice: two from above on opposite corners and
+// one from below. Each side face is seen by one of them, and the space
+// beside a vertical edge lies outside some view's outline.
+TEST(Fuse, BoxFromThreeViewsIsExactlyTheBox) {
+  const Polyhedron box = Moved(MakeBox({50, 50, 40}), {25, 25, 20});
+  const std::vector<ReconstructedView> all = FromEightCorners(box, {25, 25});
+  const std::vector<ReconstructedView> views = {all[0], all[2], all[5]};
+  const FusedSolid fused = FuseReconstructed(views);
+  EXPECT_EQ(fused.volume, 50.0 * 50.0 * 40.0);
+  std::set<std::array<std::string, 3>> corners(fused.exact_vertices.begin(),
+                                               fused.exact_vertices.end());
+  EXPECT_EQ(corners.size(), 8u);
+  for (const Eigen::Vector3d& p : box.vertices) {
+    EXPECT_EQ(corners.count({std::to_string(static_cast<int>(p.x())),
+                             std::to_string(static_cast<int>(p.y())),
+                             std::to_string(static_cast<int>(p.z()))}),
+              1u);
+  }
+  EXPECT_EQ(fused.faces.size(), 6u);
+  EXPECT_EQ(fused.edges.size(), 12u);
+}
+
 // The exact corners of a fused solid, and the integer vertices of a
 // polyhedron written as the exact stage writes them.
 std::set<std::array<std::string, 3>> ExactCorners(const FusedSolid& fused) {
