@@ -16,6 +16,14 @@ endif()
 
 option(RANGEBREP_BUILD_TESTS "Build the gtest suite" ON)
 option(RANGEBREP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# make test-sanitize: everything built with AddressSanitizer and
+# UndefinedBehaviorSanitizer; the first report ends the program.
+option(RANGEBREP_SANITIZE "Build with ASan and UBSan" OFF)
+if(RANGEBREP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # libpng and libtiff directly, not OpenCV's imgcodecs: that pulls in some 130

@@ -5,7 +5,9 @@ JOBS ?= $(shell nproc)
 OUT ?= out
 CLI := $(BUILD)/rangebrep
 
-.PHONY: all deps configure build run test bench format clean
+SANITIZE_BUILD ?= build-sanitize
+
+.PHONY: all deps configure build run test test-sanitize bench format clean
 
 all: build
 
@@ -32,6 +34,13 @@ run: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
+# The whole gtest suite built with ASan and UBSan (-fno-sanitize-recover):
+# any report fails its test.
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRANGEBREP_SANITIZE=ON -DRANGEBREP_BUILD_BENCHMARKS=OFF
+	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
+	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j$(JOBS)
+
 bench: build
 	@for b in $(BUILD)/benchmarks/*_benchmark; do $$b; done
 
@@ -39,4 +48,4 @@ format:
 	clang-format -i --style=Google $$(git ls-files '*.cc' '*.h')
 
 clean:
-	rm -rf $(BUILD) $(OUT)
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(OUT)

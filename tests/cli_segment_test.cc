@@ -82,7 +82,9 @@ TEST(SegmentCli, OutputsAreAllOrNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir / "labels.png"));
 }
 
-TEST(SegmentCli, EmptyImageIsBadInput) {
+// An image that measured nothing is no bad input, but there is nothing to
+// segment: exit 1, naming the file, and no output.
+TEST(SegmentCli, ImageWithNoUsablePixelFailsNamingIt) {
   TempDir dir;
   const std::string prefix = dir / "empty";
   WritePng16(prefix + ".depth.png", 8, 6, std::vector<uint16_t>(48, 0));
@@ -92,8 +94,9 @@ TEST(SegmentCli, EmptyImageIsBadInput) {
           "cy": 2.5, "pixel_size": 1, "depth_scale": 1})");
   const auto result = RunCli("segment " + Quote(prefix + ".depth.png") +
                              " --labels " + Quote(dir / "l.png"));
-  EXPECT_EQ(result.status, 2) << result.output;
-  EXPECT_NE(result.output.find("no usable pixel"), std::string::npos)
+  EXPECT_EQ(result.status, 1) << result.output;
+  EXPECT_NE(result.output.find("empty.depth.png: no usable pixel"),
+            std::string::npos)
       << result.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "l.png"));
 }

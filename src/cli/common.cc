@@ -21,10 +21,12 @@ PointGrid ReadUsableGrid(const std::string& input,
   const DepthInput depth = ReadDepthInput(input, read);
   *depth_path = depth.depth_path;
   PointGrid grid = MakePointGrid(depth.image, depth.camera);
+  // A well-formed image that measured nothing (a sensor facing the sky):
+  // the job cannot be done, but the input is not bad (exit 1, not 2).
   if (grid.CountValid() == 0) {
-    throw InputError(depth.depth_path,
-                     "no usable pixel (every depth is missing, masked out "
-                     "or not in front of the camera)");
+    throw Failure(depth.depth_path +
+                  ": no usable pixel (every depth is missing, masked out or "
+                  "not in front of the camera)");
   }
   return grid;
 }
