@@ -230,5 +230,29 @@ TEST(Degenerate, OnePixel) {
   EXPECT_NE(out.output.find("no planar face found"), std::string::npos);
 }
 
+// An image larger than --max-pixels is refused from its header: exit 2,
+// naming the file, nothing written.
+TEST(Limits, ImageOverMaxPixelsIsRefused) {
+  TempDir dir;
+  const std::string prefix = dir / "big";
+  ASSERT_EQ(
+      RunCli("synth " +
+             Quote(::rangebrep::testing::DataDir() + "/box_clean.scene.json") +
+             " -o " + Quote(prefix))
+          .status,
+      0);
+  const auto refused =
+      RunCli("reconstruct " + Quote(prefix + ".depth.png") + " -o " +
+             Quote(dir / "b.off") + " --max-pixels 65535");
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("big.depth.png"), std::string::npos)
+      << refused.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "b.off"));
+  const auto taken =
+      RunCli("reconstruct " + Quote(prefix + ".depth.png") + " -o " +
+             Quote(dir / "b.off") + " --max-pixels 65536");
+  EXPECT_EQ(taken.status, 0) << taken.output;
+}
+
 }  // namespace
 }  // namespace rangebrep

@@ -12,6 +12,7 @@
 #include "exact_fixture.h"
 #include "grid_fixture.h"
 #include "rangebrep/brep.h"
+#include "rangebrep/errors.h"
 #include "rangebrep/render.h"
 #include "rangebrep/synth.h"
 
@@ -191,6 +192,28 @@ TEST(ExactStage, BoxGivesItsSevenVisibleCornersExactly) {
 
 // CGAL is built single-threaded and the exact stage's entry points hold one
 // lock: calls from several threads give what one thread gives.
+// More planes or jump lines than the exact stage takes: refused before
+// anything is built, saying how many.
+TEST(ExactStage, MorePlanesOrLinesThanAllowedAreRefused) {
+  const Polyhedron box = Moved(MakeBox({30, 30, 30}), {30, 20, 220});
+  const ExactScene scene = MakeExactScene({box}, TestPinhole());
+  ExactStageOptions options;
+  options.max_faces = 2;
+  try {
+    BuildBRep(scene.input, options);
+    ADD_FAILURE() << "3 planes taken with max_faces = 2";
+  } catch (const Failure& e) {
+    EXPECT_NE(std::string(e.what()).find("3 planes"), std::string::npos)
+        << e.what();
+  }
+  options.max_faces = 3;
+  EXPECT_EQ(BuildBRep(scene.input, options).brep.faces.size(), 3u);
+  ExactStageInput with_lines = scene.input;
+  with_lines.jump_lines.resize(5);
+  options.max_jump_lines = 4;
+  EXPECT_THROW(BuildBRep(with_lines, options), Failure);
+}
+
 TEST(ExactStage, CallsFromSeveralThreadsAgreeWithOne) {
   const Polyhedron box = Moved(MakeBox({30, 30, 30}), {30, 20, 220});
   const ExactScene scene = MakeExactScene({box}, TestPinhole());

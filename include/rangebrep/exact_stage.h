@@ -105,6 +105,13 @@ struct ExactStageOptions {
   double box_above_foreign = 0.05;
   double box_margin_px = 0.5;
   double box_min_gain = 0.01;
+  // Bounds on the work handed to the exact stage: an input with more faces
+  // (planes) or jump lines is refused (rangebrep::Failure saying so) before
+  // anything is built. Real scenes have tens of faces and hundreds of
+  // lines; a segmentation of pure noise on a large image may have tens of
+  // thousands.
+  int max_faces = 20000;
+  int max_jump_lines = 200000;
   void Check() const;  // throws std::invalid_argument naming the field
 };
 

@@ -13,6 +13,11 @@ void AddDepthInputOptions(CLI::App* sub, std::string* input,
       ->required();
   sub->add_option("--camera", read->camera_path, "camera JSON");
   sub->add_option("--mask", read->mask_path, "region-of-interest mask");
+  sub->add_option("--max-pixels", read->max_pixels,
+                  "refuse an image of more pixels than this (read from its "
+                  "header, before anything is allocated)")
+      ->check(CLI::Range(int64_t{1}, int64_t{1} << 40))
+      ->capture_default_str();
 }
 
 PointGrid ReadUsableGrid(const std::string& input,

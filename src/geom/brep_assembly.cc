@@ -11,6 +11,7 @@
 
 #include "geom/exact_geometry.h"
 #include "geom/rounded_loops.h"
+#include "rangebrep/errors.h"
 
 namespace rangebrep {
 
@@ -105,6 +106,10 @@ void ExactStageOptions::Check() const {
   }
   if (!(box_margin_px >= 0 && box_margin_px <= 100)) {
     throw std::invalid_argument("exact stage: box_margin_px not in [0, 100]");
+  }
+  if (max_faces < 1 || max_jump_lines < 0) {
+    throw std::invalid_argument(
+        "exact stage: max_faces < 1 or max_jump_lines < 0");
   }
 }
 
@@ -494,6 +499,16 @@ ExactStageResult BuildBRep(const ExactStageInput& input,
   const std::lock_guard<std::recursive_mutex> hold(CgalLock());
   input.Check();
   options.Check();
+  if (static_cast<int64_t>(input.faces.size()) > options.max_faces ||
+      static_cast<int64_t>(input.jump_lines.size()) > options.max_jump_lines) {
+    throw Failure("the segmentation gives the exact stage " +
+                  std::to_string(input.faces.size()) + " planes and " +
+                  std::to_string(input.jump_lines.size()) +
+                  " jump lines, more than it takes (" +
+                  std::to_string(options.max_faces) + " and " +
+                  std::to_string(options.max_jump_lines) +
+                  "): is the image noise?");
+  }
   const auto start = std::chrono::steady_clock::now();
   const ExactCamera camera(input.camera);
   std::vector<ExactPlane> planes;
