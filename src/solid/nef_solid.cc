@@ -35,6 +35,30 @@ namespace {
 
 NefSolid::Impl* NewImpl(Nef nef) { return new NefSolid::Impl{std::move(nef)}; }
 
+// The soup in canonical order (distinct points).
+Soup Canonical(const Soup& soup) {
+  std::vector<std::size_t> order(soup.points.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return CGAL::compare_xyz(soup.points[a], soup.points[b]) == CGAL::SMALLER;
+  });
+  Soup out;
+  std::vector<std::size_t> renumber(soup.points.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    renumber[order[k]] = k;
+    out.points.push_back(soup.points[order[k]]);
+  }
+  for (const auto& polygon : soup.polygons) {
+    std::vector<std::size_t> loop;
+    for (std::size_t v : polygon) loop.push_back(renumber[v]);
+    std::rotate(loop.begin(), std::min_element(loop.begin(), loop.end()),
+                loop.end());
+    out.polygons.push_back(std::move(loop));
+  }
+  std::sort(out.polygons.begin(), out.polygons.end());
+  return out;
+}
+
 }  // namespace
 
 NefSolid::NefSolid() : impl_(NewImpl(Nef())) {}
@@ -388,6 +412,11 @@ Soup NefSolid::Boundary() const {
     }
     if (path.size() >= 3) soup.polygons.push_back(path);
   }
+  // The same solid, the same soup: Nef's order of vertices and facets
+  // follows the addresses of its handles (a run's heap), so points are
+  // sorted (exactly, by x, y, z), each loop starts at its least point and
+  // the loops are sorted.
+  soup = Canonical(soup);
   // Where the solid touches itself (at a point, along an edge), a copy of
   // the point per fan: a manifold mesh that every reader takes.
   if (!PMP::is_polygon_soup_a_polygon_mesh(soup.polygons)) {
