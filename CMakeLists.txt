@@ -19,6 +19,14 @@ option(RANGEBREP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # make test-sanitize: everything built with AddressSanitizer and
 # UndefinedBehaviorSanitizer; the first report ends the program.
 option(RANGEBREP_SANITIZE "Build with ASan and UBSan" OFF)
+# make fuzz: libFuzzer targets (fuzz/), clang only; everything else built
+# for them with ASan, UBSan and the fuzzer's coverage.
+option(RANGEBREP_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(RANGEBREP_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(RANGEBREP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
@@ -43,6 +51,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(src)
+if(RANGEBREP_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(RANGEBREP_BUILD_TESTS)
   enable_testing()

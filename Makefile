@@ -6,8 +6,10 @@ OUT ?= out
 CLI := $(BUILD)/rangebrep
 
 SANITIZE_BUILD ?= build-sanitize
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build run test test-sanitize bench format clean
+.PHONY: all deps configure build run test test-sanitize fuzz bench format clean
 
 all: build
 
@@ -41,6 +43,14 @@ test-sanitize: deps
 	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
 	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j$(JOBS)
 
+# Every libFuzzer target (fuzz/) built with clang 14, ASan and UBSan, run
+# FUZZ_SECONDS each on its seeds (tests/fuzz/corpus/).
+fuzz:
+	scripts/install-deps --fuzz
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 -DRANGEBREP_FUZZ=ON -DRANGEBREP_BUILD_TESTS=OFF -DRANGEBREP_BUILD_BENCHMARKS=OFF
+	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target $(addprefix fuzz_,depth_image abw_range camera_json scene_json poses_json mesh reconstruction)
+	scripts/run-fuzzers $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
 bench: build
 	@for b in $(BUILD)/benchmarks/*_benchmark; do $$b; done
 
@@ -48,4 +58,4 @@ format:
 	clang-format -i --style=Google $$(git ls-files '*.cc' '*.h')
 
 clean:
-	rm -rf $(BUILD) $(SANITIZE_BUILD) $(OUT)
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD) $(OUT)

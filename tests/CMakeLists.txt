@@ -31,6 +31,11 @@ foreach(source ${RANGEBREP_TEST_SOURCES})
     # Exact expectations are GMP rationals (tests/exact_fixture.h).
     target_link_libraries(${name} PRIVATE gmpxx gmp)
   endif()
+  if(name STREQUAL "fuzz_regression_test")
+    # The fuzz targets themselves, run over the saved inputs.
+    target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_targets.cc)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+  endif()
   if(name MATCHES "^cli_")
     add_dependencies(${name} rangebrep_cli)
   endif()
