@@ -17,19 +17,24 @@ endif()
 option(RANGEBREP_BUILD_TESTS "Build the gtest suite" ON)
 option(RANGEBREP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # make test-sanitize: everything built with AddressSanitizer and
-# UndefinedBehaviorSanitizer; the first report ends the program.
+# UndefinedBehaviorSanitizer; the first report ends the program. Both
+# sanitized builds leave out UBSan's dynamic-type check (vptr): CGAL's
+# Arrangement_2 iterators and Lazy numbers downcast list sentinels and
+# bases to types they are not (in CGAL's headers, reported on every
+# arrangement), which would hide everything else.
 option(RANGEBREP_SANITIZE "Build with ASan and UBSan" OFF)
 # make fuzz: libFuzzer targets (fuzz/), clang only; everything else built
 # for them with ASan, UBSan and the fuzzer's coverage.
 option(RANGEBREP_FUZZ "Build the libFuzzer targets (clang)" OFF)
 if(RANGEBREP_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
-                      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+                      -fno-sanitize=vptr -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(RANGEBREP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr
+                      -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "grid_fixture.h"
 #include "rangebrep/io.h"
 #include "rangebrep/mesh.h"
 #include "rangebrep/solid.h"
@@ -128,13 +129,8 @@ Outcome RawCase(const std::string& name, int width, int height,
   TempDir dir;
   const std::string prefix = dir / name;
   WritePng16(prefix + ".depth.png", width, height, raw);
-  ::rangebrep::Camera camera;
-  camera.width = width;
-  camera.height = height;
-  camera.cx = (width - 1) / 2.0;
-  camera.cy = (height - 1) / 2.0;
-  camera.pixel_size = 0.6;
-  camera.depth_scale = 0.05;
+  const ::rangebrep::Camera camera =
+      ::rangebrep::testing::OrthoCamera(width, height, 0.6, 0.05);
   WriteCameraJson(prefix + ".camera.json", camera);
   return Reconstruct(dir, prefix);
 }
