@@ -3,6 +3,7 @@
 // scene; over image sizes (the demo scene rendered 256 to 2048 pixels wide)
 // and over face counts (1 to 16 boxes on a floor, up to 3 faces each).
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -111,6 +112,10 @@ void BM_ReconstructionBySize(benchmark::State& state) {
     benchmark::DoNotOptimize(Reconstruct(grid));
   }
   state.counters["pixels"] = static_cast<double>(grid.width) * grid.height;
+  // The process's peak so far (sizes run smallest first): memory per pixel.
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["peak_rss_mb"] = usage.ru_maxrss / 1024.0;
   state.SetComplexityN(static_cast<int64_t>(grid.width) * grid.height);
 }
 
@@ -132,6 +137,8 @@ BENCHMARK(BM_ReconstructionBySize)
     ->Arg(512)
     ->Arg(1024)
     ->Arg(2048)
+    ->Arg(4096)
+    ->Arg(6000)
     ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);
 BENCHMARK(BM_ReconstructionByFaces)
