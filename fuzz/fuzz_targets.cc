@@ -25,15 +25,25 @@ namespace {
 // fuzzer running out of memory: the refusal is what is tested.
 constexpr int64_t kMaxPixels = int64_t{1} << 22;
 
-// The bytes as a file of this name (a folder of this process's own).
+// A folder of this process's own for the files readers take, removed when
+// the process ends normally.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir()
+      : path(std::filesystem::temp_directory_path() /
+             ("rangebrep-fuzz-" + std::to_string(getpid()))) {
+    std::filesystem::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+// The bytes as a file of this name in the scratch folder.
 std::string AsFile(const uint8_t* data, size_t size, const std::string& name) {
-  static const std::filesystem::path dir = [] {
-    std::filesystem::path d = std::filesystem::temp_directory_path() /
-                              ("rangebrep-fuzz-" + std::to_string(getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  const std::string path = (dir / name).string();
+  static const ScratchDir dir;
+  const std::string path = (dir.path / name).string();
   FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) std::abort();
   if (size > 0 && std::fwrite(data, 1, size, f) != size) std::abort();
