@@ -1,6 +1,7 @@
 // Cost of the exact stage and of the whole reconstruction (issue 4): on the
 // 512x512 ABW image 1 (skipped without ../shared) and the 320x240 demo
-// scene; over image sizes (the demo scene rendered 256 to 2048 pixels wide)
+// scene; over image sizes (the demo scene rendered 256 to 6000 pixels wide,
+// with each stage's nanoseconds per pixel and the peak memory)
 // and over face counts (1 to 16 boxes on a floor, up to 3 faces each).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -17,9 +18,6 @@
 #include "rangebrep/point_grid.h"
 #include "rangebrep/reconstruction.h"
 #include "rangebrep/synth.h"
-
-#if defined(__linux__)
-#endif
 
 namespace rangebrep {
 namespace {
@@ -108,10 +106,34 @@ void BM_Reconstruction(benchmark::State& state) {
 
 void BM_ReconstructionBySize(benchmark::State& state) {
   const PointGrid grid = DemoAtWidth(static_cast<int>(state.range(0)));
+  const double pixels = static_cast<double>(grid.width) * grid.height;
+  SegmentationTimings sum;
+  double exact_ms = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(Reconstruct(grid));
+    const ReconstructionResult result = Reconstruct(grid);
+    const SegmentationTimings& t = result.segmentation.timings;
+    sum.despeckle_ms += t.despeckle_ms;
+    sum.jumps_ms += t.jumps_ms;
+    sum.normals_ms += t.normals_ms;
+    sum.roofs_ms += t.roofs_ms;
+    sum.regions_ms += t.regions_ms;
+    sum.adjacency_ms += t.adjacency_ms;
+    sum.hough_ms += t.hough_ms;
+    sum.jump_labels_ms += t.jump_labels_ms;
+    exact_ms += result.exact.milliseconds;
   }
-  state.counters["pixels"] = static_cast<double>(grid.width) * grid.height;
+  state.counters["pixels"] = pixels;
+  // Each stage's nanoseconds per pixel: constant over sizes if it is linear.
+  const double per_px =
+      1e6 / (pixels * static_cast<double>(state.iterations()));
+  state.counters["despeckle_ns_px"] = sum.despeckle_ms * per_px;
+  state.counters["jumps_ns_px"] = sum.jumps_ms * per_px;
+  state.counters["normals_ns_px"] = sum.normals_ms * per_px;
+  state.counters["roofs_ns_px"] = sum.roofs_ms * per_px;
+  state.counters["regions_ns_px"] = sum.regions_ms * per_px;
+  state.counters["adjacency_ns_px"] = sum.adjacency_ms * per_px;
+  state.counters["lines_ns_px"] = (sum.hough_ms + sum.jump_labels_ms) * per_px;
+  state.counters["exact_ns_px"] = exact_ms * per_px;
   // The process's peak so far (sizes run smallest first): memory per pixel.
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);

@@ -39,3 +39,13 @@ set_target_properties(rangebrep_cli PROPERTIES
 target_link_libraries(rangebrep_cli PRIVATE rangebrep CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(rangebrep_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(rangebrep_cli PRIVATE -Wall -Wextra)
+# The command line allocates with jemalloc on transparent huge pages where
+# it can (src/cli/main.cc: three times faster on 27-megapixel images). Not
+# under the sanitizers, which bring their own allocator.
+find_library(RANGEBREP_JEMALLOC_LIBRARY jemalloc)
+if(RANGEBREP_JEMALLOC_LIBRARY AND NOT RANGEBREP_SANITIZE AND NOT RANGEBREP_FUZZ)
+  target_link_libraries(rangebrep_cli PRIVATE ${RANGEBREP_JEMALLOC_LIBRARY})
+  target_compile_definitions(rangebrep_cli PRIVATE RANGEBREP_JEMALLOC)
+else()
+  message(STATUS "rangebrep: the command line uses the C library's malloc")
+endif()

@@ -4,6 +4,9 @@
 // with exit status 1 and a message; never a crash, and never an output
 // file beside a failure.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -248,6 +251,62 @@ TEST(Limits, ImageOverMaxPixelsIsRefused) {
       RunCli("reconstruct " + Quote(prefix + ".depth.png") + " -o " +
              Quote(dir / "b.off") + " --max-pixels 65536");
   EXPECT_EQ(taken.status, 0) << taken.output;
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
+// Memory grows with the pixels and no faster: a 1600x1200 image of the demo
+// scene is reconstructed in at most 200 bytes a pixel and 64 MB (measured
+// 142 bytes a pixel from 1.7 to 36 megapixels; README, "Large images").
+TEST(Limits, PeakMemoryPerPixelIsBounded) {
+  if (kAddressSanitizer) {
+    GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine make "
+                    "the peak meaningless; measured in the normal build";
+  }
+  TempDir dir;
+  Json scene = Json::parse(
+      ReadText(::rangebrep::testing::DataDir() + "/demo.scene.json"));
+  Json& camera = scene["camera"];
+  const int width = 1600, height = 1200;
+  const double s = width / camera["width"].get<double>();
+  camera["width"] = width;
+  camera["height"] = height;
+  camera["cx"] = (width - 1) / 2.0;
+  camera["cy"] = (height - 1) / 2.0;
+  camera["fx"] = camera["fx"].get<double>() * s;
+  camera["fy"] = camera["fy"].get<double>() * s;
+  const std::string scene_path = dir / "large.scene.json";
+  ::rangebrep::testing::WriteText(scene_path, scene.dump(1));
+  const std::string prefix = dir / "large";
+  ASSERT_EQ(
+      RunCli("synth " + Quote(scene_path) + " -o " + Quote(prefix)).status, 0);
+  const std::string depth = prefix + ".depth.png", off = dir / "large.off";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(RANGEBREP_CLI, RANGEBREP_CLI, "reconstruct", depth.c_str(), "-o",
+          off.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  ASSERT_EQ(wait4(pid, &status, 0, &usage), pid);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  const double peak_bytes = usage.ru_maxrss * 1024.0;
+  const double pixels = static_cast<double>(width) * height;
+  std::printf("peak %.0f MB, %.0f bytes a pixel\n", peak_bytes / (1 << 20),
+              peak_bytes / pixels);
+  EXPECT_LE(peak_bytes, 200 * pixels + 64.0 * (1 << 20));
 }
 
 }  // namespace

@@ -6,29 +6,39 @@
 #include "cli/commands.h"
 #include "rangebrep/errors.h"
 
-#if defined(__GLIBC__)
+#if defined(RANGEBREP_JEMALLOC)
+// The allocator (linked by src/CMakeLists.txt): jemalloc, asked to back its
+// memory with transparent huge pages, one page fault per 2 MB. A
+// reconstruction touches ~140 bytes a pixel, mostly in image-sized maps
+// each stage allocates afresh; with glibc's malloc every map over 32 MB is
+// mmap'd, faulted 4 kB at a time and unmapped on free. On this project's
+// virtual machines a fault costs ~10 us, so a 6000x4500 image spent two
+// thirds of its 14 s in the kernel; with this, 4.7 s (README, "Large
+// images"). jemalloc reads this symbol when it starts.
+extern "C" {
+const char* malloc_conf = "thp:always,metadata_thp:always";
+}
+#elif defined(__GLIBC__)
 #include <malloc.h>    // mallopt
 #include <sys/mman.h>  // madvise
 #include <unistd.h>    // sbrk
 
 #include <cstdint>
 #include <cstdlib>
+#define RANGEBREP_TUNE_GLIBC_MALLOC
 #endif
 
 namespace {
 
-// Keep freed image-sized buffers in the heap instead of handing them back
-// to the kernel: every stage returns fresh maps of a few MB, and with
-// glibc's defaults each is mmap'd and unmapped per call, so every image
-// paid ~1,700 page faults (two thirds of the normals' time). The library
-// API returns results by value, so reuse has to happen in the allocator.
-// And a first touch still faults a page at a time: on a virtual machine
-// that is ~10 us per 4 kB, over half of a 512x512 image's segmentation
-// (100 ms against 37 ms on the ABW images). So the heap is reserved in
-// one stretch (address space only) and that stretch asked for transparent
-// huge pages, one fault per 2 MB (as glibc.malloc.hugetlb=1 would do).
+// Without jemalloc: keep freed image-sized buffers in glibc's heap instead
+// of handing them back to the kernel (with the defaults each map of a few
+// MB is mmap'd and unmapped per call, ~1,700 page faults an image), and
+// reserve its first 256 MB in one stretch (address space only) asked for
+// transparent huge pages, as glibc.malloc.hugetlb=1 would do. On a 512x512
+// ABW image that took the segmentation from 100 ms to 37 ms; maps larger
+// than 32 MB are still mmap'd.
 void TuneAllocator() {
-#if defined(__GLIBC__)
+#if defined(RANGEBREP_TUNE_GLIBC_MALLOC)
   constexpr size_t kHeapStretch = size_t{256} << 20;
   constexpr uintptr_t kHugePage = uintptr_t{2} << 20;
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
