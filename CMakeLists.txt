@@ -54,6 +54,8 @@ add_compile_definitions(CGAL_HAS_NO_THREADS)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# batch -j: images reconstructed in parallel (src/batch).
+find_package(TBB REQUIRED)
 
 add_subdirectory(src)
 if(RANGEBREP_FUZZ)

@@ -161,11 +161,11 @@ TEST(Fuse, LPrismFromEightViewsIsExactlyTheLPrism) {
 // with a hole (the upper one's foot).
 Polyhedron BoxOnABox() {
   Polyhedron p;
-  for (int z : {0, 20}) {
+  for (double z : {0.0, 20.0}) {
     p.vertices.insert(p.vertices.end(),
                       {{0, 0, z}, {60, 0, z}, {60, 60, z}, {0, 60, z}});
   }
-  for (int z : {20, 40}) {
+  for (double z : {20.0, 40.0}) {
     p.vertices.insert(p.vertices.end(),
                       {{20, 20, z}, {40, 20, z}, {40, 40, z}, {20, 40, z}});
   }

@@ -3,7 +3,12 @@
 #ifndef RANGEBREP_RECONSTRUCTION_H_
 #define RANGEBREP_RECONSTRUCTION_H_
 
+#include <string>
+#include <vector>
+
 #include "rangebrep/exact_stage.h"
+#include "rangebrep/io.h"
+#include "rangebrep/mesh.h"
 #include "rangebrep/point_grid.h"
 #include "rangebrep/segmentation.h"
 
@@ -30,6 +35,32 @@ ExactStageInput MakeExactStageInput(const PointGrid& grid,
 
 ReconstructionResult Reconstruct(const PointGrid& grid,
                                  const ReconstructionOptions& options = {});
+
+// Reads input (a depth image with its camera beside it, or an ABW .range)
+// and back-projects it. Throws InputError for a bad file, and Failure
+// naming it when no pixel is usable. depth_path receives the depth file's
+// path (input may be a prefix).
+PointGrid ReadUsablePointGrid(const std::string& input,
+                              const DepthInputOptions& read,
+                              std::string* depth_path);
+
+// A range image file's checked B-rep: what `reconstruct` and `batch` do.
+struct FileReconstruction {
+  std::string depth_path;  // the depth file read (input may be a prefix)
+  PointGrid grid;
+  ReconstructionResult result;
+  PolygonMesh mesh;  // BRepToMesh of result.exact.brep
+  std::vector<int> face_of_polygon;
+  std::vector<std::string> warnings;  // each naming the file
+};
+
+// ReadUsablePointGrid, Reconstruct, and the B-rep's mesh checked. Throws as
+// ReadUsablePointGrid does, and Failure naming the file when no planar face
+// is found or the mesh fails its check (CheckBRepMesh).
+FileReconstruction ReconstructFile(const std::string& input,
+                                   const DepthInputOptions& read,
+                                   const ReconstructionOptions& options = {},
+                                   bool triangulate = false);
 
 }  // namespace rangebrep
 

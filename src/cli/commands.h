@@ -23,16 +23,12 @@ void RegisterSegment(CLI::App& app);      // segment_command.cc
 void RegisterSegcomp(CLI::App& app);      // segcomp_command.cc
 void RegisterReconstruct(CLI::App& app);  // reconstruct_command.cc
 void RegisterFuse(CLI::App& app);         // fuse_command.cc
+void RegisterBatch(CLI::App& app);        // batch_command.cc
 
 // Shared by the commands that read one range image (common.cc): INPUT,
 // --camera and --mask.
 void AddDepthInputOptions(CLI::App* sub, std::string* input,
                           DepthInputOptions* read);
-// Reads INPUT and its camera and back-projects it; InputError when no pixel
-// is usable. depth_path receives the depth file's path.
-PointGrid ReadUsableGrid(const std::string& input,
-                         const DepthInputOptions& read,
-                         std::string* depth_path);
 // The region labels as a 16-bit PNG (Failure if there are too many).
 void WriteLabelPng(const std::string& path, const Segmentation& segmentation);
 // Throws InputError naming path when its folder does not exist ("" passes):

@@ -20,22 +20,6 @@ void AddDepthInputOptions(CLI::App* sub, std::string* input,
       ->capture_default_str();
 }
 
-PointGrid ReadUsableGrid(const std::string& input,
-                         const DepthInputOptions& read,
-                         std::string* depth_path) {
-  const DepthInput depth = ReadDepthInput(input, read);
-  *depth_path = depth.depth_path;
-  PointGrid grid = MakePointGrid(depth.image, depth.camera);
-  // A well-formed image that measured nothing (a sensor facing the sky):
-  // the job cannot be done, but the input is not bad (exit 1, not 2).
-  if (grid.CountValid() == 0) {
-    throw Failure(depth.depth_path +
-                  ": no usable pixel (every depth is missing, masked out or "
-                  "not in front of the camera)");
-  }
-  return grid;
-}
-
 void WriteLabelPng(const std::string& path, const Segmentation& seg) {
   if (seg.regions.size() > 65535) {
     throw Failure("too many regions for a 16-bit label image");

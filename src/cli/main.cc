@@ -70,6 +70,7 @@ int main(int argc, char** argv) {
   rangebrep::cli::RegisterEval(app);
   rangebrep::cli::RegisterReconstruct(app);
   rangebrep::cli::RegisterFuse(app);
+  rangebrep::cli::RegisterBatch(app);
   rangebrep::cli::RegisterSegment(app);
   rangebrep::cli::RegisterSegcomp(app);
   try {

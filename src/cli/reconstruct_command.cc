@@ -111,32 +111,19 @@ void RegisterReconstruct(CLI::App& app) {
           &args->solid, &args->nef}) {
       CheckOutputFolder(*path);
     }
-    std::string depth_path;
-    const PointGrid grid = ReadUsableGrid(args->input, args->read, &depth_path);
-    const ReconstructionResult result = Reconstruct(grid);
+    const FileReconstruction file =
+        ReconstructFile(args->input, args->read, {}, args->triangulate);
+    const std::string& depth_path = file.depth_path;
+    const PointGrid& grid = file.grid;
+    const ReconstructionResult& result = file.result;
     const BRep& brep = result.exact.brep;
-    for (const auto& face : result.exact.faces) {
-      if (face.dropped_components > 0) {
-        std::fprintf(stderr,
-                     "%s: warning: region %d: %d part(s) left out (seen "
-                     "nearly edge-on: a corner not in front of the camera, "
-                     "or loops not simple once rounded)\n",
-                     depth_path.c_str(), face.label, face.dropped_components);
-      }
+    const PolygonMesh& mesh = file.mesh;
+    const std::vector<int>& face_of_polygon = file.face_of_polygon;
+    for (const std::string& warning : file.warnings) {
+      std::fprintf(stderr, "%s\n", warning.c_str());
     }
-    if (brep.faces.size() > 65535) {
+    if (!args->labels.empty() && brep.faces.size() > 65535) {
       throw Failure(depth_path + ": too many faces for a 16-bit label image");
-    }
-    if (brep.faces.empty()) {
-      throw Failure(depth_path + ": no planar face found");
-    }
-    std::vector<int> face_of_polygon;
-    const PolygonMesh mesh =
-        BRepToMesh(brep, &face_of_polygon, args->triangulate);
-    const std::string problem = CheckBRepMesh(brep, mesh, face_of_polygon);
-    if (!problem.empty()) {
-      throw Failure(depth_path +
-                    ": the B-rep's mesh fails its check: " + problem);
     }
     ViewSolid solid;
     if (!args->solid.empty()) {

@@ -11,6 +11,7 @@
 #include "rangebrep/errors.h"
 #include "rangebrep/io.h"
 #include "rangebrep/point_grid.h"
+#include "rangebrep/reconstruction.h"
 #include "rangebrep/segmentation.h"
 
 namespace rangebrep::cli {
@@ -44,7 +45,8 @@ void RegisterSegment(CLI::App& app) {
       CheckOutputFolder(*path);
     }
     std::string depth_path;
-    const PointGrid grid = ReadUsableGrid(args->input, args->read, &depth_path);
+    const PointGrid grid =
+        ReadUsablePointGrid(args->input, args->read, &depth_path);
     const SegmentationResult result = SegmentPointGrid(grid);
     const Segmentation& seg = result.segmentation;
     const int regions = static_cast<int>(seg.regions.size());

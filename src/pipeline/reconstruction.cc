@@ -1,5 +1,8 @@
 #include "rangebrep/reconstruction.h"
 
+#include "rangebrep/brep.h"
+#include "rangebrep/errors.h"
+
 namespace rangebrep {
 
 void ReconstructionOptions::Check() const {
@@ -49,6 +52,50 @@ ReconstructionResult Reconstruct(const PointGrid& grid,
   result.exact =
       BuildBRep(MakeExactStageInput(grid, result.segmentation), options.exact);
   return result;
+}
+
+PointGrid ReadUsablePointGrid(const std::string& input,
+                              const DepthInputOptions& read,
+                              std::string* depth_path) {
+  const DepthInput depth = ReadDepthInput(input, read);
+  *depth_path = depth.depth_path;
+  PointGrid grid = MakePointGrid(depth.image, depth.camera);
+  // A well-formed image that measured nothing (a sensor facing the sky):
+  // the job cannot be done, but the input is not bad (exit 1, not 2).
+  if (grid.CountValid() == 0) {
+    throw Failure(depth.depth_path +
+                  ": no usable pixel (every depth is missing, masked out or "
+                  "not in front of the camera)");
+  }
+  return grid;
+}
+
+FileReconstruction ReconstructFile(const std::string& input,
+                                   const DepthInputOptions& read,
+                                   const ReconstructionOptions& options,
+                                   bool triangulate) {
+  FileReconstruction out;
+  out.grid = ReadUsablePointGrid(input, read, &out.depth_path);
+  const std::string& path = out.depth_path;
+  out.result = Reconstruct(out.grid, options);
+  const BRep& brep = out.result.exact.brep;
+  for (const auto& face : out.result.exact.faces) {
+    if (face.dropped_components > 0) {
+      out.warnings.push_back(
+          path + ": warning: region " + std::to_string(face.label) + ": " +
+          std::to_string(face.dropped_components) +
+          " part(s) left out (seen nearly edge-on: a corner not in front of "
+          "the camera, or loops not simple once rounded)");
+    }
+  }
+  if (brep.faces.empty()) throw Failure(path + ": no planar face found");
+  out.mesh = BRepToMesh(brep, &out.face_of_polygon, triangulate);
+  const std::string problem =
+      CheckBRepMesh(brep, out.mesh, out.face_of_polygon);
+  if (!problem.empty()) {
+    throw Failure(path + ": the B-rep's mesh fails its check: " + problem);
+  }
+  return out;
 }
 
 }  // namespace rangebrep

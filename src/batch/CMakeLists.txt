@@ -1,0 +1,3 @@
+rangebrep_stage(batch SOURCES batch.cc
+  DEPENDS rangebrep_pipeline rangebrep_brep rangebrep_io
+  PRIVATE_DEPENDS TBB::tbb)
