@@ -50,3 +50,26 @@ if(RANGEBREP_JEMALLOC_LIBRARY AND NOT RANGEBREP_SANITIZE AND NOT RANGEBREP_FUZZ)
 else()
   message(STATUS "rangebrep: the command line uses the C library's malloc")
 endif()
+
+# cmake --install: the headers, the static libraries, the command line and
+# a CMake package, so that find_package(rangebrep) gives rangebrep::rangebrep
+# (tests/package_test.cc builds a project against it).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS rangebrep ${stages} EXPORT rangebrepTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS rangebrep_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/rangebrep
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(RANGEBREP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rangebrep)
+install(EXPORT rangebrepTargets NAMESPACE rangebrep::
+  DESTINATION ${RANGEBREP_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/rangebrepConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/rangebrepConfig.cmake
+  INSTALL_DESTINATION ${RANGEBREP_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/rangebrepConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/rangebrepConfig.cmake
+  ${PROJECT_BINARY_DIR}/rangebrepConfigVersion.cmake
+  DESTINATION ${RANGEBREP_CMAKE_DIR})

@@ -36,6 +36,19 @@ foreach(source ${RANGEBREP_TEST_SOURCES})
     target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_targets.cc)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
   endif()
+  if(name STREQUAL "package_test")
+    # Installs this build and builds tests/package/ against it; a sanitized
+    # build's libraries need the same flags in the outside project.
+    if(RANGEBREP_SANITIZE)
+      set(consumer_flags "-fsanitize=address,undefined")
+    else()
+      set(consumer_flags "")
+    endif()
+    target_compile_definitions(${name} PRIVATE
+      RANGEBREP_BINARY_DIR="${PROJECT_BINARY_DIR}"
+      RANGEBREP_CMAKE_COMMAND="${CMAKE_COMMAND}"
+      RANGEBREP_CONSUMER_FLAGS="${consumer_flags}")
+  endif()
   if(name MATCHES "^cli_")
     add_dependencies(${name} rangebrep_cli)
   endif()
