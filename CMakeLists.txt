@@ -16,6 +16,8 @@ endif()
 
 option(RANGEBREP_BUILD_TESTS "Build the gtest suite" ON)
 option(RANGEBREP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# STEP output (src/step) when OpenCASCADE is installed; OFF builds without.
+option(RANGEBREP_WITH_STEP "Write STEP through OpenCASCADE if it is found" ON)
 # make test-sanitize: everything built with AddressSanitizer and
 # UndefinedBehaviorSanitizer; the first report ends the program. Both
 # sanitized builds leave out UBSan's dynamic-type check (vptr): CGAL's

@@ -25,6 +25,7 @@ add_subdirectory(lines)
 add_subdirectory(geom)
 add_subdirectory(brep)
 add_subdirectory(pipeline)
+add_subdirectory(step)
 add_subdirectory(batch)
 add_subdirectory(solid)
 

@@ -9,6 +9,8 @@
 #include "rangebrep/exact_stage.h"
 #include "rangebrep/fuse.h"
 #include "rangebrep/solid.h"
+#include "rangebrep/step.h"
+#include "test_util.h"
 
 namespace rangebrep {
 namespace {
@@ -211,6 +213,20 @@ TEST(Fuse, BoxOnABoxGivesOneFaceWithAHole) {
   // The mesh: the same solid, its face with a hole in simple polygons.
   EXPECT_GT(fused.polygons.size(), fused.faces.size());
   EXPECT_EQ(ScoreSolid(fused.Mesh(), PolyhedraToMesh({object})).iou, 1.0);
+  // As STEP (issue 7): the same 11 faces, the hole a loop of its face, one
+  // closed valid solid; OpenCASCADE's volume (doubles) of integer corners.
+  if (!StepAvailable()) GTEST_SKIP() << "built without OpenCASCADE";
+  ::rangebrep::testing::TempDir dir;
+  ::rangebrep::testing::WriteText(dir / "fused.step",
+                                  FusedSolidToStep(fused, "box_on_a_box"));
+  const StepContents step = ReadStepContents(dir / "fused.step");
+  EXPECT_EQ(step.faces, 11);
+  EXPECT_EQ(step.edges, 24);
+  EXPECT_EQ(step.vertices, 16);
+  EXPECT_EQ(step.solids, 1);
+  EXPECT_EQ(step.closed_shells, 1);
+  EXPECT_TRUE(step.valid);
+  EXPECT_NEAR(step.volume, fused.volume, 1e-9 * fused.volume);
 }
 
 }  // namespace

@@ -36,7 +36,8 @@ std::vector<BatchInput> ShardOf(const std::vector<BatchInput>& inputs,
 
 struct BatchOptions {
   std::string output_folder;  // must exist when RunBatch starts
-  // Any of "off", "ply" and "json"; written as NAME.off, NAME.ply, NAME.json.
+  // Any of "off", "ply", "json" and "step" (if StepAvailable()); written as
+  // NAME.off, NAME.ply, NAME.json, NAME.step.
   std::vector<std::string> formats = {"off", "json"};
   int jobs = 1;  // images reconstructed at once
   int64_t max_pixels = kDefaultMaxPixels;

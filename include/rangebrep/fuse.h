@@ -116,6 +116,9 @@ FusedSolid FuseReconstructed(const std::vector<ReconstructedView>& views,
 // file, faces, objects, support found, milliseconds, shared faces, offset in
 // noise units, disagrees, used).
 std::string FusedSolidToJson(const FusedSolid& solid, int indent = 1);
+// The fused B-rep as STEP: its faces with their holes, a closed solid
+// (rangebrep/step.h; Failure when this build has no OpenCASCADE).
+std::string FusedSolidToStep(const FusedSolid& solid, const std::string& name);
 
 }  // namespace rangebrep
 

@@ -1,3 +1,3 @@
 rangebrep_stage(batch SOURCES batch.cc
-  DEPENDS rangebrep_pipeline rangebrep_brep rangebrep_io
+  DEPENDS rangebrep_pipeline rangebrep_brep rangebrep_io rangebrep_step
   PRIVATE_DEPENDS TBB::tbb)

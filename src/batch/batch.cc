@@ -15,6 +15,7 @@
 
 #include "rangebrep/brep.h"
 #include "rangebrep/errors.h"
+#include "rangebrep/step.h"
 
 namespace rangebrep {
 namespace {
@@ -61,7 +62,8 @@ std::vector<BatchInput> FolderInputs(const std::string& folder) {
 
 // The outputs' bytes for one reconstruction, by file extension.
 std::vector<std::pair<std::string, std::string>> OutputFiles(
-    const FileReconstruction& file, const std::vector<std::string>& formats) {
+    const FileReconstruction& file, const std::vector<std::string>& formats,
+    const std::string& name) {
   std::vector<std::pair<std::string, std::string>> files;
   const BRep& brep = file.result.exact.brep;
   for (const std::string& format : formats) {
@@ -72,6 +74,8 @@ std::vector<std::pair<std::string, std::string>> OutputFiles(
                          BRepToPly(brep, file.mesh, file.face_of_polygon));
     } else if (format == "json") {
       files.emplace_back(format, BRepToJson(brep));
+    } else if (format == "step") {
+      files.emplace_back(format, BRepToStep(brep, name));
     }
   }
   return files;
@@ -97,7 +101,8 @@ BatchRow RunOne(const BatchInput& input, const BatchOptions& options) {
                        "cannot make the folder: " + error.message());
     }
     // All of an input's files or none of them.
-    for (const auto& [extension, bytes] : OutputFiles(file, options.formats)) {
+    for (const auto& [extension, bytes] :
+         OutputFiles(file, options.formats, stem.filename().string())) {
       const std::string path = stem.string() + "." + extension;
       WriteFileAtomic(path, bytes);
       written.push_back(path);
@@ -205,9 +210,15 @@ void BatchOptions::Check() const {
     throw std::invalid_argument("BatchOptions: no output format");
   }
   for (const std::string& format : formats) {
-    if (format != "off" && format != "ply" && format != "json") {
+    if (format != "off" && format != "ply" && format != "json" &&
+        format != "step") {
       throw std::invalid_argument("BatchOptions: unknown format '" + format +
-                                  "' (off, ply, json)");
+                                  "' (off, ply, json, step)");
+    }
+    if (format == "step" && !StepAvailable()) {
+      throw std::invalid_argument(
+          "BatchOptions: STEP is not available: rangebrep was built without "
+          "OpenCASCADE");
     }
     if (std::count(formats.begin(), formats.end(), format) > 1) {
       throw std::invalid_argument("BatchOptions: format '" + format +

@@ -1,5 +1,5 @@
 // rangebrep batch INPUT... -o OUTDIR [-j N] [--shard K/N] [--formats
-// off,ply,json] [--summary OUT.csv]: the B-reps of many range images
+// off,ply,json,step] [--summary OUT.csv]: the B-reps of many range images
 // (issue 7), their outputs under OUTDIR with the inputs' names, and a
 // summary row per image. Exit status 1 if any image failed.
 #include <unistd.h>
@@ -130,7 +130,7 @@ void RegisterBatch(CLI::App& app) {
                   "of the sorted inputs: run N of these, anywhere, for all")
       ->capture_default_str();
   sub->add_option("--formats", args->formats,
-                  "the outputs of each image: off, ply, json")
+                  "the outputs of each image: off, ply, json, step")
       ->delimiter(',')
       ->capture_default_str();
   sub->add_option("--summary", args->summary,

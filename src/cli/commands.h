@@ -37,10 +37,14 @@ void CheckOutputFolder(const std::string& path);
 // Removes the files already written when a later output fails, so the
 // outputs of one run are all or nothing.
 void RemoveWritten(const std::vector<std::string>& written);
-// A polygon mesh to path, PLY if it ends in .ply, else OFF (whole or not at
-// all); and whether path ends in .off or .ply.
+// A polygon mesh to path: STEP if it ends in .step or .stp, PLY if in .ply,
+// else OFF (whole or not at all); and whether path ends in one of those.
 void WriteMeshFile(const std::string& path, const PolygonMesh& mesh);
 bool IsMeshPath(const std::string& path);
+// Whether path ends in .step or .stp, and the name a STEP file's product
+// gets (its file name less the extension).
+bool IsStepPath(const std::string& path);
+std::string StepName(const std::string& path);
 bool EndsWith(const std::string& s, const std::string& suffix);
 
 // The view-solid flags reconstruct --solid and fuse share.

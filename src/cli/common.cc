@@ -3,6 +3,7 @@
 
 #include "cli/commands.h"
 #include "rangebrep/errors.h"
+#include "rangebrep/step.h"
 
 namespace rangebrep::cli {
 
@@ -50,11 +51,21 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 }
 
 bool IsMeshPath(const std::string& path) {
-  return EndsWith(path, ".off") || EndsWith(path, ".ply");
+  return EndsWith(path, ".off") || EndsWith(path, ".ply") || IsStepPath(path);
+}
+
+bool IsStepPath(const std::string& path) {
+  return EndsWith(path, ".step") || EndsWith(path, ".stp");
+}
+
+std::string StepName(const std::string& path) {
+  return std::filesystem::path(path).stem().string();
 }
 
 void WriteMeshFile(const std::string& path, const PolygonMesh& mesh) {
-  if (EndsWith(path, ".ply")) {
+  if (IsStepPath(path)) {
+    WriteFileAtomic(path, MeshToStep(mesh, StepName(path)));
+  } else if (EndsWith(path, ".ply")) {
     WritePly(path, mesh);
   } else {
     WriteOff(path, mesh);

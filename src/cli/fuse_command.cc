@@ -33,7 +33,7 @@ void RegisterFuse(CLI::App& app) {
                   "beside it) and its camera-to-world pose R, t")
       ->required();
   sub->add_option("-o,--output", args->output,
-                  "the fused solid, .off or .ply (world frame)");
+                  "the fused solid, .off, .ply or .step (world frame)");
   sub->add_option("--nef", args->nef,
                   "the exact solid as a CGAL Nef_polyhedron_3 file");
   sub->add_option("--json", args->json,
@@ -69,10 +69,10 @@ void RegisterFuse(CLI::App& app) {
   sub->callback([args] {
     if (args->output.empty() && args->nef.empty() && args->json.empty()) {
       throw std::invalid_argument(
-          "fuse: give -o OUT.off|.ply, --nef or --json");
+          "fuse: give -o OUT.off|.ply|.step, --nef or --json");
     }
     if (!args->output.empty() && !IsMeshPath(args->output)) {
-      throw std::invalid_argument("fuse: -o must end in .off or .ply");
+      throw std::invalid_argument("fuse: -o must end in .off, .ply or .step");
     }
     args->flags.ApplyTo(&args->options.solid);
     args->options.merge_faces = !args->no_merge;
@@ -89,7 +89,12 @@ void RegisterFuse(CLI::App& app) {
     std::vector<std::string> written;
     try {
       if (!args->output.empty()) {
-        WriteMeshFile(args->output, solid.Mesh());
+        if (IsStepPath(args->output)) {
+          WriteFileAtomic(args->output,
+                          FusedSolidToStep(solid, StepName(args->output)));
+        } else {
+          WriteMeshFile(args->output, solid.Mesh());
+        }
         written.push_back(args->output);
       }
       if (!args->nef.empty()) {

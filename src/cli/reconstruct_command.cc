@@ -19,6 +19,7 @@
 #include "rangebrep/point_grid.h"
 #include "rangebrep/reconstruction.h"
 #include "rangebrep/solid.h"
+#include "rangebrep/step.h"
 
 namespace rangebrep::cli {
 void RegisterReconstruct(CLI::App& app) {
@@ -40,8 +41,10 @@ void RegisterReconstruct(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "reconstruct", "The exact B-rep of the visible faces of a range image");
   AddDepthInputOptions(sub, &args->input, &args->read);
-  sub->add_option("-o,--output", args->output,
-                  "the B-rep as a polygon mesh, .off or .ply (camera frame)");
+  sub->add_option(
+      "-o,--output", args->output,
+      "the B-rep as a polygon mesh, .off or .ply, or as STEP, .step "
+      "(camera frame)");
   sub->add_option("--json", args->json,
                   "the B-rep as JSON: vertices (exact too), faces, edges");
   sub->add_flag("--triangulate", args->triangulate,
@@ -58,7 +61,7 @@ void RegisterReconstruct(CLI::App& app) {
       "--solid", args->solid,
       "the closed solid of what is an object or hidden behind one from this "
       "view (faces swept along the rays to the far bound, closed by the "
-      "support plane), .off or .ply (camera frame)");
+      "support plane), .off, .ply or .step (camera frame)");
   sub->add_option("--nef", args->nef,
                   "with --solid: the exact solid as a CGAL Nef_polyhedron_3 "
                   "file");
@@ -89,7 +92,7 @@ void RegisterReconstruct(CLI::App& app) {
     for (const std::string* path : {&args->output, &args->solid}) {
       if (!path->empty() && !IsMeshPath(*path)) {
         throw std::invalid_argument(
-            "reconstruct: -o and --solid must end in .off or .ply");
+            "reconstruct: -o and --solid must end in .off, .ply or .step");
       }
     }
     if (args->solid.empty() &&
@@ -143,7 +146,9 @@ void RegisterReconstruct(CLI::App& app) {
     try {
       if (!args->output.empty()) {
         WriteFileAtomic(args->output,
-                        EndsWith(args->output, ".ply")
+                        IsStepPath(args->output)
+                            ? BRepToStep(brep, StepName(args->output))
+                        : EndsWith(args->output, ".ply")
                             ? BRepToPly(brep, mesh, face_of_polygon)
                             : MeshToOffText(mesh));
         written.push_back(args->output);
