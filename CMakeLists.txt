@@ -8,6 +8,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Position-independent code everywhere: the Python module (python/) links
+# the stage libraries into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -66,6 +69,14 @@ endif()
 
 if(RANGEBREP_BUILD_TESTS)
   enable_testing()
+endif()
+# Not under the sanitizers: an instrumented module cannot load into an
+# uninstrumented interpreter.
+option(RANGEBREP_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+if(RANGEBREP_BUILD_PYTHON AND NOT RANGEBREP_SANITIZE AND NOT RANGEBREP_FUZZ)
+  add_subdirectory(python)
+endif()
+if(RANGEBREP_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()

@@ -98,6 +98,11 @@ struct DepthInput {
   std::string mask_path;    // "" when there is none
 };
 
+// A grey image's values as raw range values: 0, NaN and inf are "no
+// measurement" (raw 0, not valid); a negative value is an InputError naming
+// path and the pixel. raw_step is 0 for float samples, else 1.
+RangeImage RangeImageFromGrey(const GreyImage& grey, const std::string& path);
+
 // NAME.depth.png (or any grey image above) with its camera
 // (options.camera_path, else NAME.camera.json: InputError naming it if it is
 // missing), or a SegComp ABW Sun rasterfile NAME.range with the USF

@@ -36,31 +36,40 @@ ExactStageInput MakeExactStageInput(const PointGrid& grid,
 ReconstructionResult Reconstruct(const PointGrid& grid,
                                  const ReconstructionOptions& options = {});
 
+// The image back-projected through its camera; Failure naming source (the
+// file, or what the image is) when no pixel is usable, InputError when the
+// sizes disagree.
+PointGrid UsablePointGrid(const RangeImage& image, const Camera& camera,
+                          const std::string& source);
+
 // Reads input (a depth image with its camera beside it, or an ABW .range)
-// and back-projects it. Throws InputError for a bad file, and Failure
-// naming it when no pixel is usable. depth_path receives the depth file's
-// path (input may be a prefix).
+// and back-projects it: ReadDepthInput, then UsablePointGrid. depth_path
+// receives the depth file's path (input may be a prefix).
 PointGrid ReadUsablePointGrid(const std::string& input,
                               const DepthInputOptions& read,
                               std::string* depth_path);
 
-// A range image file's checked B-rep: what `reconstruct` and `batch` do.
-struct FileReconstruction {
-  std::string depth_path;  // the depth file read (input may be a prefix)
+// A range image's checked B-rep: what `reconstruct`, `batch` and the Python
+// module do.
+struct CheckedReconstruction {
+  std::string source;  // the depth file read, or what the image is
   PointGrid grid;
   ReconstructionResult result;
   PolygonMesh mesh;  // BRepToMesh of result.exact.brep
   std::vector<int> face_of_polygon;
-  std::vector<std::string> warnings;  // each naming the file
+  std::vector<std::string> warnings;  // each naming the source
 };
 
-// ReadUsablePointGrid, Reconstruct, and the B-rep's mesh checked. Throws as
-// ReadUsablePointGrid does, and Failure naming the file when no planar face
-// is found or the mesh fails its check (CheckBRepMesh).
-FileReconstruction ReconstructFile(const std::string& input,
-                                   const DepthInputOptions& read,
-                                   const ReconstructionOptions& options = {},
-                                   bool triangulate = false);
+// Reconstruct, and the B-rep's mesh checked: Failure naming source when no
+// planar face is found or the mesh fails its check (CheckBRepMesh).
+CheckedReconstruction ReconstructChecked(
+    PointGrid grid, const std::string& source,
+    const ReconstructionOptions& options = {}, bool triangulate = false);
+// ReadUsablePointGrid, then ReconstructChecked.
+CheckedReconstruction ReconstructFile(const std::string& input,
+                                      const DepthInputOptions& read,
+                                      const ReconstructionOptions& options = {},
+                                      bool triangulate = false);
 
 }  // namespace rangebrep
 

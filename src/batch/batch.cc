@@ -62,7 +62,7 @@ std::vector<BatchInput> FolderInputs(const std::string& folder) {
 
 // The outputs' bytes for one reconstruction, by file extension.
 std::vector<std::pair<std::string, std::string>> OutputFiles(
-    const FileReconstruction& file, const std::vector<std::string>& formats,
+    const CheckedReconstruction& file, const std::vector<std::string>& formats,
     const std::string& name) {
   std::vector<std::pair<std::string, std::string>> files;
   const BRep& brep = file.result.exact.brep;
@@ -90,7 +90,7 @@ BatchRow RunOne(const BatchInput& input, const BatchOptions& options) {
   try {
     DepthInputOptions read;
     read.max_pixels = options.max_pixels;
-    const FileReconstruction file =
+    const CheckedReconstruction file =
         ReconstructFile(input.path, read, options.reconstruction);
     const BRep& brep = file.result.exact.brep;
     const fs::path stem = fs::path(options.output_folder) / input.output_stem;

@@ -114,9 +114,9 @@ void RegisterReconstruct(CLI::App& app) {
           &args->solid, &args->nef}) {
       CheckOutputFolder(*path);
     }
-    const FileReconstruction file =
+    const CheckedReconstruction file =
         ReconstructFile(args->input, args->read, {}, args->triangulate);
-    const std::string& depth_path = file.depth_path;
+    const std::string& depth_path = file.source;
     const PointGrid& grid = file.grid;
     const ReconstructionResult& result = file.result;
     const BRep& brep = result.exact.brep;

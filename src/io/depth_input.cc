@@ -25,30 +25,6 @@ bool FileExists(const std::string& path) {
   return std::filesystem::exists(path, ec);
 }
 
-// raw values to RangeImage::raw and valid: 0, NaN and inf are "no
-// measurement" (stored as raw 0); a negative depth value is an error.
-void FillRange(const GreyImage& grey, const std::string& path,
-               RangeImage* image) {
-  image->width = grey.width;
-  image->height = grey.height;
-  image->raw_step = grey.is_float ? 0.0 : 1.0;
-  image->raw.assign(grey.values.size(), 0.0);
-  image->valid.assign(grey.values.size(), 0);
-  for (size_t i = 0; i < grey.values.size(); ++i) {
-    const double raw = grey.values[i];
-    if (std::isnan(raw)) continue;
-    if (raw < 0.0) {
-      const size_t u = i % static_cast<size_t>(grey.width);
-      const size_t v = i / static_cast<size_t>(grey.width);
-      throw InputError(path, "negative depth at pixel (" + std::to_string(u) +
-                                 ", " + std::to_string(v) + ")");
-    }
-    if (raw == 0.0 || !std::isfinite(raw)) continue;
-    image->raw[i] = raw;
-    image->valid[i] = 1;
-  }
-}
-
 void ReadMask(const std::string& mask_path, const DepthInput& input,
               int64_t max_pixels, RangeImage* image) {
   const GreyImage mask = ReadGreyImage(mask_path, max_pixels);
@@ -65,6 +41,29 @@ void ReadMask(const std::string& mask_path, const DepthInput& input,
 }
 
 }  // namespace
+
+RangeImage RangeImageFromGrey(const GreyImage& grey, const std::string& path) {
+  RangeImage image;
+  image.width = grey.width;
+  image.height = grey.height;
+  image.raw_step = grey.is_float ? 0.0 : 1.0;
+  image.raw.assign(grey.values.size(), 0.0);
+  image.valid.assign(grey.values.size(), 0);
+  for (size_t i = 0; i < grey.values.size(); ++i) {
+    const double raw = grey.values[i];
+    if (std::isnan(raw)) continue;
+    if (raw < 0.0) {
+      const size_t u = i % static_cast<size_t>(grey.width);
+      const size_t v = i / static_cast<size_t>(grey.width);
+      throw InputError(path, "negative depth at pixel (" + std::to_string(u) +
+                                 ", " + std::to_string(v) + ")");
+    }
+    if (raw == 0.0 || !std::isfinite(raw)) continue;
+    image.raw[i] = raw;
+    image.valid[i] = 1;
+  }
+  return image;
+}
 
 void DepthInputOptions::Check() const {
   if (max_pixels <= 0) {
@@ -85,7 +84,7 @@ DepthInput ReadDepthInput(const std::string& path,
 
   GreyImage grey =
       io_internal::DecodeGreyImage(bytes, path, options.max_pixels);
-  FillRange(grey, path, &input.image);
+  input.image = RangeImageFromGrey(grey, path);
   grey.values.clear();
   grey.values.shrink_to_fit();
 

@@ -1,5 +1,7 @@
 #include "rangebrep/reconstruction.h"
 
+#include <utility>
+
 #include "rangebrep/brep.h"
 #include "rangebrep/errors.h"
 
@@ -54,48 +56,67 @@ ReconstructionResult Reconstruct(const PointGrid& grid,
   return result;
 }
 
-PointGrid ReadUsablePointGrid(const std::string& input,
-                              const DepthInputOptions& read,
-                              std::string* depth_path) {
-  const DepthInput depth = ReadDepthInput(input, read);
-  *depth_path = depth.depth_path;
-  PointGrid grid = MakePointGrid(depth.image, depth.camera);
+PointGrid UsablePointGrid(const RangeImage& image, const Camera& camera,
+                          const std::string& source) {
+  PointGrid grid;
+  try {
+    grid = MakePointGrid(image, camera);
+  } catch (const InputError& e) {
+    throw InputError(source, e.problem());
+  }
   // A well-formed image that measured nothing (a sensor facing the sky):
   // the job cannot be done, but the input is not bad (exit 1, not 2).
   if (grid.CountValid() == 0) {
-    throw Failure(depth.depth_path +
+    throw Failure(source +
                   ": no usable pixel (every depth is missing, masked out or "
                   "not in front of the camera)");
   }
   return grid;
 }
 
-FileReconstruction ReconstructFile(const std::string& input,
-                                   const DepthInputOptions& read,
-                                   const ReconstructionOptions& options,
-                                   bool triangulate) {
-  FileReconstruction out;
-  out.grid = ReadUsablePointGrid(input, read, &out.depth_path);
-  const std::string& path = out.depth_path;
+PointGrid ReadUsablePointGrid(const std::string& input,
+                              const DepthInputOptions& read,
+                              std::string* depth_path) {
+  const DepthInput depth = ReadDepthInput(input, read);
+  *depth_path = depth.depth_path;
+  return UsablePointGrid(depth.image, depth.camera, depth.depth_path);
+}
+
+CheckedReconstruction ReconstructChecked(PointGrid grid,
+                                         const std::string& source,
+                                         const ReconstructionOptions& options,
+                                         bool triangulate) {
+  CheckedReconstruction out;
+  out.source = source;
+  out.grid = std::move(grid);
   out.result = Reconstruct(out.grid, options);
   const BRep& brep = out.result.exact.brep;
   for (const auto& face : out.result.exact.faces) {
     if (face.dropped_components > 0) {
       out.warnings.push_back(
-          path + ": warning: region " + std::to_string(face.label) + ": " +
+          source + ": warning: region " + std::to_string(face.label) + ": " +
           std::to_string(face.dropped_components) +
           " part(s) left out (seen nearly edge-on: a corner not in front of "
           "the camera, or loops not simple once rounded)");
     }
   }
-  if (brep.faces.empty()) throw Failure(path + ": no planar face found");
+  if (brep.faces.empty()) throw Failure(source + ": no planar face found");
   out.mesh = BRepToMesh(brep, &out.face_of_polygon, triangulate);
   const std::string problem =
       CheckBRepMesh(brep, out.mesh, out.face_of_polygon);
   if (!problem.empty()) {
-    throw Failure(path + ": the B-rep's mesh fails its check: " + problem);
+    throw Failure(source + ": the B-rep's mesh fails its check: " + problem);
   }
   return out;
+}
+
+CheckedReconstruction ReconstructFile(const std::string& input,
+                                      const DepthInputOptions& read,
+                                      const ReconstructionOptions& options,
+                                      bool triangulate) {
+  std::string depth_path;
+  PointGrid grid = ReadUsablePointGrid(input, read, &depth_path);
+  return ReconstructChecked(std::move(grid), depth_path, options, triangulate);
 }
 
 }  // namespace rangebrep
