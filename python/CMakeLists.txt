@@ -2,8 +2,7 @@
 # Debian's /usr/bin/python3 (the machine's default python3 may be another
 # interpreter, whose modules could not load this one). setup.py builds this
 # target for pip.
-set(RANGEBREP_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
-  "The Python the module is built for")
+# RANGEBREP_PYTHON_EXECUTABLE: src/CMakeLists.txt.
 set(Python_EXECUTABLE ${RANGEBREP_PYTHON_EXECUTABLE})
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.6 CONFIG QUIET)

@@ -1,6 +1,8 @@
 # One static library per pipeline stage (rangebrep_<stage>), each linking the
 # stages it reads from, and `rangebrep`, the whole library. CGAL is linked only
 # into the stages whose .cc files include it (see DESIGN.md).
+include(GNUInstallDirs)
+
 function(rangebrep_stage name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
   add_library(rangebrep_${name} STATIC ${ARG_SOURCES})
@@ -41,6 +43,20 @@ set_target_properties(rangebrep_cli PROPERTIES
 target_link_libraries(rangebrep_cli PRIVATE rangebrep CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(rangebrep_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(rangebrep_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(rangebrep_cli PRIVATE
+  RANGEBREP_VERSION="${PROJECT_VERSION}")
+# rangebrep.1, the man page, from the command line's own --help.
+set(RANGEBREP_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
+  "The Python the module is built for and the man page made with")
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/rangebrep.1
+  COMMAND ${RANGEBREP_PYTHON_EXECUTABLE}
+    ${PROJECT_SOURCE_DIR}/scripts/make-man.py $<TARGET_FILE:rangebrep_cli>
+    ${PROJECT_BINARY_DIR}/rangebrep.1
+  DEPENDS rangebrep_cli ${PROJECT_SOURCE_DIR}/scripts/make-man.py
+  COMMENT "Writing the man page rangebrep.1")
+add_custom_target(rangebrep_man ALL DEPENDS ${PROJECT_BINARY_DIR}/rangebrep.1)
+install(FILES ${PROJECT_BINARY_DIR}/rangebrep.1
+  DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 # The command line allocates with jemalloc on transparent huge pages where
 # it can (src/cli/main.cc: three times faster on 27-megapixel images). Not
 # under the sanitizers, which bring their own allocator.
@@ -55,7 +71,6 @@ endif()
 # cmake --install: the headers, the static libraries, the command line and
 # a CMake package, so that find_package(rangebrep) gives rangebrep::rangebrep
 # (tests/package_test.cc builds a project against it).
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS rangebrep ${stages} EXPORT rangebrepTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

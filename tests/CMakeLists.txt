@@ -50,7 +50,7 @@ foreach(source ${RANGEBREP_TEST_SOURCES})
       RANGEBREP_CONSUMER_FLAGS="${consumer_flags}")
   endif()
   if(name MATCHES "^cli_")
-    add_dependencies(${name} rangebrep_cli)
+    add_dependencies(${name} rangebrep_cli rangebrep_man)
   endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     DISCOVERY_TIMEOUT 60)

@@ -41,7 +41,8 @@ TEST(Package, AnOutsideProjectBuildsAgainstTheInstalledPackage) {
   ASSERT_EQ(install.status, 0) << install.output;
   for (const char* file :
        {"include/rangebrep/reconstruction.h", "include/rangebrep/batch.h",
-        "lib/cmake/rangebrep/rangebrepConfig.cmake", "bin/rangebrep"}) {
+        "lib/cmake/rangebrep/rangebrepConfig.cmake", "bin/rangebrep",
+        "share/man/man1/rangebrep.1"}) {
     EXPECT_TRUE(std::filesystem::exists(prefix + "/" + file)) << file;
   }
   // The public headers include no CGAL (and nothing from src/).

@@ -65,6 +65,11 @@ int main(int argc, char** argv) {
       "rangebrep: exact boundary representations of polyhedral objects from "
       "range images"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "rangebrep " RANGEBREP_VERSION);
+  app.footer(
+      "Exit status: 0 done, 1 ran but failed, 2 bad input or usage. "
+      "rangebrep COMMAND --help lists a command's options; man rangebrep "
+      "has them all.");
   rangebrep::cli::RegisterInfo(app);
   rangebrep::cli::RegisterSynth(app);
   rangebrep::cli::RegisterEval(app);
