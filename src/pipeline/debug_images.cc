@@ -112,6 +112,24 @@ void DrawSegment(Rgb& picture, const Eigen::Vector2d& a,
   }
 }
 
+// The pictures side by side, columns to a row, 4 pixels of white between.
+Rgb Tile(const std::vector<const Rgb*>& pictures, int columns) {
+  constexpr int kGap = 4;
+  const int w = pictures[0]->width, h = pictures[0]->height;
+  const int rows = (static_cast<int>(pictures.size()) + columns - 1) / columns;
+  Rgb out(columns * w + (columns - 1) * kGap, rows * h + (rows - 1) * kGap);
+  std::fill(out.data.begin(), out.data.end(), 255);
+  for (size_t k = 0; k < pictures.size(); ++k) {
+    const int u0 = static_cast<int>(k % columns) * (w + kGap);
+    const int v0 = static_cast<int>(k / columns) * (h + kGap);
+    for (int v = 0; v < h; ++v) {
+      std::copy_n(&pictures[k]->data[3 * v * w], 3 * w,
+                  &out.data[3 * ((v0 + v) * out.width + u0)]);
+    }
+  }
+  return out;
+}
+
 void Write(const std::filesystem::path& dir, const char* name,
            const Rgb& picture) {
   WritePngRgb((dir / name).string(), picture.width, picture.height,
@@ -201,6 +219,38 @@ void WriteReconstructionDebug(const std::string& dir, const PointGrid& grid,
     }
   }
   Write(folder, "vertices.png", vertices);
+
+  // One picture of the method: the range image, its jump (red) and roof
+  // (blue) edges, the planar regions, and the B-rep drawn over the range
+  // image (edges by kind as in brep_edges.png, vertices white).
+  const SegmentationResult& segmentation = result.segmentation;
+  Rgb edge_map(grid.width, grid.height);
+  for (size_t i = 0; i < grid.valid.size(); ++i) {
+    const int k = static_cast<int>(i);
+    if (segmentation.jumps.is_jump[i]) {
+      edge_map.Set(k, 255, 60, 60);
+    } else if (!segmentation.scales.empty() &&
+               segmentation.scales[0].roofs.is_roof[i]) {
+      edge_map.Set(k, 90, 140, 255);
+    } else if (grid.valid[i]) {
+      edge_map.Set(k, 40, 40, 40);
+    }
+  }
+  Rgb drawn = DepthPicture(grid);
+  for (const BRepEdge& e : brep.edges) {
+    static constexpr uint8_t kColour[4][3] = {
+        {255, 40, 40}, {60, 90, 255}, {255, 230, 0}, {150, 150, 150}};
+    DrawSegment(drawn, brep.vertices[e.v0].uv, brep.vertices[e.v1].uv,
+                kColour[static_cast<int>(e.kind)]);
+  }
+  static constexpr uint8_t kWhite[3] = {255, 255, 255};
+  for (const BRepVertex& vertex : brep.vertices) {
+    DrawSegment(drawn, vertex.uv - Eigen::Vector2d(1, 0),
+                vertex.uv + Eigen::Vector2d(1, 0), kWhite);
+  }
+  const Rgb regions = Labels(grid, segmentation.segmentation.labels);
+  const Rgb depth = DepthPicture(grid);
+  Write(folder, "overview.png", Tile({&depth, &edge_map, &regions, &drawn}, 2));
 }
 
 }  // namespace rangebrep
