@@ -98,9 +98,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs the rangebrep CLI with the given arguments (already shell-quoted).
-inline CommandResult RunCli(const std::string& args) {
-  std::string command = std::string(RANGEBREP_CLI) + " " + args + " 2>&1";
+// Runs a shell command line, stderr with stdout.
+inline CommandResult RunShell(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
   CommandResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return result;
@@ -112,6 +112,11 @@ inline CommandResult RunCli(const std::string& args) {
   int status = pclose(pipe);
   if (WIFEXITED(status)) result.status = WEXITSTATUS(status);
   return result;
+}
+
+// Runs the rangebrep CLI with the given arguments (already shell-quoted).
+inline CommandResult RunCli(const std::string& args) {
+  return RunShell(std::string(RANGEBREP_CLI) + " " + args);
 }
 
 }  // namespace rangebrep::testing
