@@ -37,11 +37,12 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
 # The whole gtest suite built with ASan and UBSan (-fno-sanitize-recover):
-# any report fails its test.
+# any report fails its test. OpenCASCADE's own leaks are suppressed
+# (tests/sanitizer/lsan.supp).
 test-sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRANGEBREP_SANITIZE=ON -DRANGEBREP_BUILD_BENCHMARKS=OFF
 	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
-	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j$(JOBS)
+	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizer/lsan.supp ctest --output-on-failure -j$(JOBS)
 
 # Every libFuzzer target (fuzz/) built with clang 14, ASan and UBSan, run
 # FUZZ_SECONDS each on its seeds (tests/fuzz/corpus/).

@@ -106,6 +106,13 @@ TopoDS_Shape BuildShape(const std::vector<Eigen::Vector3d>& points,
     if (face.loops.empty() || face.loops[0].size() < 3) {
       throw Failure("STEP: a face without an outer loop");
     }
+    for (const std::vector<int>& loop : face.loops) {
+      for (int k : loop) {
+        if (k < 0 || k >= static_cast<int>(points.size())) {
+          throw Failure("STEP: a loop with a bad vertex index");
+        }
+      }
+    }
     const gp_Pln plane = LoopPlane(points, face.loops[0]);
     TopoDS_Face out;
     for (size_t l = 0; l < face.loops.size(); ++l) {
@@ -114,10 +121,7 @@ TopoDS_Shape BuildShape(const std::vector<Eigen::Vector3d>& points,
       builder.MakeWire(wire);
       for (size_t k = 0; k < loop.size(); ++k) {
         const int a = loop[k], b = loop[(k + 1) % loop.size()];
-        if (a < 0 || b < 0 || a >= static_cast<int>(points.size()) ||
-            b >= static_cast<int>(points.size()) || a == b) {
-          throw Failure("STEP: a loop with a bad vertex index");
-        }
+        if (a == b) throw Failure("STEP: a loop repeats a vertex");
         auto found = edges.find({std::min(a, b), std::max(a, b)});
         if (found == edges.end()) {
           const TopoDS_Edge edge = BRepBuilderAPI_MakeEdge(
