@@ -37,7 +37,8 @@ TEST_P(CliStep, BRepAndSolidReadBackWithTheirCountsAndVolume) {
   if (!StepAvailable()) {
     const auto refused =
         RunCli("reconstruct " + depth + " -o " + Quote(dir / "x.step"));
-    EXPECT_EQ(refused.status, 1) << refused.output;
+    EXPECT_EQ(refused.status, 2) << refused.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.step"));
     EXPECT_TRUE(Has(refused.output, "STEP is not available"));
     GTEST_SKIP() << "built without OpenCASCADE: STEP is not available";
   }

@@ -44,6 +44,9 @@ bool IsMeshPath(const std::string& path);
 // Whether path ends in .step or .stp, and the name a STEP file's product
 // gets (its file name less the extension).
 bool IsStepPath(const std::string& path);
+// Throws std::invalid_argument (exit 2, before any work) when path asks for
+// STEP and this build has no OpenCASCADE.
+void CheckStepAvailable(const std::string& path);
 std::string StepName(const std::string& path);
 bool EndsWith(const std::string& s, const std::string& suffix);
 

@@ -58,6 +58,15 @@ bool IsStepPath(const std::string& path) {
   return EndsWith(path, ".step") || EndsWith(path, ".stp");
 }
 
+void CheckStepAvailable(const std::string& path) {
+  if (IsStepPath(path) && !StepAvailable()) {
+    throw std::invalid_argument(
+        path +
+        ": STEP is not available: rangebrep was built without "
+        "OpenCASCADE");
+  }
+}
+
 std::string StepName(const std::string& path) {
   return std::filesystem::path(path).stem().string();
 }

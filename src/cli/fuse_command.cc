@@ -71,6 +71,7 @@ void RegisterFuse(CLI::App& app) {
       throw std::invalid_argument(
           "fuse: give -o OUT.off|.ply|.step, --nef or --json");
     }
+    CheckStepAvailable(args->output);
     if (!args->output.empty() && !IsMeshPath(args->output)) {
       throw std::invalid_argument("fuse: -o must end in .off, .ply or .step");
     }

@@ -90,6 +90,7 @@ void RegisterReconstruct(CLI::App& app) {
           "--solid");
     }
     for (const std::string* path : {&args->output, &args->solid}) {
+      CheckStepAvailable(*path);
       if (!path->empty() && !IsMeshPath(*path)) {
         throw std::invalid_argument(
             "reconstruct: -o and --solid must end in .off, .ply or .step");
