@@ -18,13 +18,12 @@ namespace {
 
 using ::rangebrep::testing::DataDir;
 using ::rangebrep::testing::Has;
+using ::rangebrep::testing::Quote;
 using ::rangebrep::testing::ReadText;
 using ::rangebrep::testing::RunCli;
 using ::rangebrep::testing::TempDir;
 using ::rangebrep::testing::WriteText;
 namespace fs = std::filesystem;
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
 // in/box_clean, in/pyramid, in/sub/stairs and in/sub/L_prism.
 void MakeInputs(const TempDir& dir) {

@@ -24,12 +24,11 @@
 namespace rangebrep {
 namespace {
 
+using ::rangebrep::testing::Quote;
 using ::rangebrep::testing::ReadText;
 using ::rangebrep::testing::RunCli;
 using ::rangebrep::testing::TempDir;
 using Json = nlohmann::json;
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
 // An orthographic camera, 256 x 256 pixels of 0.6, looking at the origin
 // from `eye` (z up).

@@ -19,13 +19,12 @@ namespace rangebrep {
 namespace {
 
 using ::rangebrep::testing::DataDir;
+using ::rangebrep::testing::Quote;
 using ::rangebrep::testing::ReadText;
 using ::rangebrep::testing::RunCli;
 using ::rangebrep::testing::SharedDir;
 using ::rangebrep::testing::TempDir;
 using ::rangebrep::testing::WriteText;
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
 // The bytes of every file in the folder, by name.
 std::map<std::string, std::string> Files(const std::filesystem::path& dir) {

@@ -23,11 +23,10 @@ namespace rangebrep {
 namespace {
 
 using ::rangebrep::testing::DataDir;
+using ::rangebrep::testing::Quote;
 using ::rangebrep::testing::ReadText;
 using ::rangebrep::testing::RunCli;
 using ::rangebrep::testing::TempDir;
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
 std::string SynthBox(const TempDir& dir) {
   const std::string prefix = dir / "box";

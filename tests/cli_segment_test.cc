@@ -12,10 +12,9 @@ namespace rangebrep {
 namespace {
 
 using ::rangebrep::testing::DataDir;
+using ::rangebrep::testing::Quote;
 using ::rangebrep::testing::RunCli;
 using ::rangebrep::testing::TempDir;
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
 TEST(SegmentCli, WritesLabelsMsSegAndDebugPictures) {
   TempDir dir;

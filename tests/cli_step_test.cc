@@ -17,11 +17,10 @@ namespace {
 
 using ::rangebrep::testing::DataDir;
 using ::rangebrep::testing::Has;
+using ::rangebrep::testing::Quote;
 using ::rangebrep::testing::ReadText;
 using ::rangebrep::testing::RunCli;
 using ::rangebrep::testing::TempDir;
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
 class CliStep : public ::testing::TestWithParam<const char*> {};
 

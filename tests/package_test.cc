@@ -12,10 +12,9 @@ namespace rangebrep {
 namespace {
 
 using ::rangebrep::testing::Has;
+using ::rangebrep::testing::Quote;
 using ::rangebrep::testing::RunShell;
 using ::rangebrep::testing::TempDir;
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
 TEST(Package, AnOutsideProjectBuildsAgainstTheInstalledPackage) {
   TempDir dir;

@@ -98,6 +98,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
+// s in single quotes, for a shell command line (test paths have no quote).
+inline std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
 // Runs a shell command line, stderr with stdout.
 inline CommandResult RunShell(const std::string& command_line) {
   const std::string command = command_line + " 2>&1";
