@@ -232,20 +232,16 @@ StepContents ReadStepContents(const std::string& path) {
     reader.TransferRoots();
     const TopoDS_Shape shape = reader.OneShape();
     TopTools_IndexedMapOfShape map;
-    TopExp::MapShapes(shape, TopAbs_FACE, map);
-    contents.faces = map.Extent();
-    map.Clear();
-    TopExp::MapShapes(shape, TopAbs_EDGE, map);
-    contents.edges = map.Extent();
-    map.Clear();
-    TopExp::MapShapes(shape, TopAbs_VERTEX, map);
-    contents.vertices = map.Extent();
-    map.Clear();
-    TopExp::MapShapes(shape, TopAbs_SOLID, map);
-    contents.solids = map.Extent();
-    map.Clear();
-    TopExp::MapShapes(shape, TopAbs_SHELL, map);
-    contents.shells = map.Extent();
+    auto count = [&](TopAbs_ShapeEnum type) {
+      map.Clear();
+      TopExp::MapShapes(shape, type, map);
+      return map.Extent();
+    };
+    contents.faces = count(TopAbs_FACE);
+    contents.edges = count(TopAbs_EDGE);
+    contents.vertices = count(TopAbs_VERTEX);
+    contents.solids = count(TopAbs_SOLID);
+    contents.shells = count(TopAbs_SHELL);  // map keeps the shells
     for (int k = 1; k <= map.Extent(); ++k) {
       contents.closed_shells += BRep_Tool::IsClosed(map(k));
     }
