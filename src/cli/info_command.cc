@@ -8,6 +8,7 @@
 
 #include "cli/commands.h"
 #include "rangebrep/io.h"
+#include "rangebrep/noise_model.h"
 #include "rangebrep/point_grid.h"
 
 namespace rangebrep::cli {
@@ -60,6 +61,10 @@ void RegisterInfo(CLI::App& app) {
     if (valid > 0) {
       std::printf("  depth: %.6g to %.6g; pixel footprint %.4g to %.4g\n",
                   z_min, z_max, c.Footprint(z_min), c.Footprint(z_max));
+      const NoiseModel noise = EstimateNoiseModel(grid);
+      std::printf("  noise: %s\n", noise.Describe().c_str());
+      std::printf("  noise at depth %.6g: %.4g; at %.6g: %.4g\n", z_min,
+                  noise.DepthSigma(z_min), z_max, noise.DepthSigma(z_max));
     }
   });
 }

@@ -9,5 +9,6 @@ rangebrep_stage(synth SOURCES
     noise.cc
     synth.cc
     synth_write.cc
+    scene_families.cc
   DEPENDS rangebrep_render rangebrep_io
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json CGAL::CGAL)
