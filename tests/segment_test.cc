@@ -291,11 +291,12 @@ TEST(SplitCreasedRegions, SplitsAShallowCreaseAndNotNoise) {
   normal_options.window = 7;
   for (bool creased : {true, false}) {
     const PointGrid g = make(creased);
-    const NormalMap normals =
-        EstimateNormals(g, DetectJumpEdges(g), normal_options);
+    SurfaceScale scale;
+    scale.window = normal_options.window;
+    scale.normals = EstimateNormals(g, DetectJumpEdges(g), normal_options);
     Segmentation seg = OneRegion(g, Eigen::Vector3d(-0.2, 0, 1));
-    const int splits =
-        SplitCreasedRegions(g, normals, 0.15, CreaseSplitOptions(), &seg);
+    const int splits = SplitCreasedRegions(g, scale, EstimateNoiseModel(g),
+                                           CreaseSplitOptions(), &seg);
     if (!creased) {
       EXPECT_EQ(splits, 0);
       EXPECT_EQ(seg.regions.size(), 1u);
@@ -317,7 +318,10 @@ TEST(SplitCreasedRegions, SplitsAShallowCreaseAndNotNoise) {
               0.5);
   }
   CreaseSplitOptions bad;
-  bad.min_rss_drop = 2;
+  bad.max_outlier_share = 2;
+  EXPECT_THROW(bad.Check(), std::invalid_argument);
+  bad = CreaseSplitOptions();
+  bad.max_parts = 5;
   EXPECT_THROW(bad.Check(), std::invalid_argument);
 }
 
@@ -337,7 +341,10 @@ TEST(SplitCreasedRegions, StrayNormalsDoNotSeedAPart) {
   });
   NormalOptions normal_options;
   normal_options.window = 7;
-  NormalMap normals = EstimateNormals(g, DetectJumpEdges(g), normal_options);
+  SurfaceScale scale;
+  scale.window = normal_options.window;
+  scale.normals = EstimateNormals(g, DetectJumpEdges(g), normal_options);
+  NormalMap& normals = scale.normals;
   const Eigen::Vector3f face_a = Eigen::Vector3f(slope_a, 0, -1).normalized();
   const Eigen::Vector3f stray =
       Eigen::AngleAxisf(60.0f * static_cast<float>(M_PI) / 180.0f,
@@ -350,7 +357,8 @@ TEST(SplitCreasedRegions, StrayNormalsDoNotSeedAPart) {
     }
   }
   Segmentation seg = OneRegion(g, Eigen::Vector3d(-0.3, 0, 1));
-  ASSERT_EQ(SplitCreasedRegions(g, normals, 0.15, CreaseSplitOptions(), &seg),
+  ASSERT_EQ(SplitCreasedRegions(g, scale, EstimateNoiseModel(g),
+                                CreaseSplitOptions(), &seg),
             1);
   ASSERT_EQ(seg.regions.size(), 2u);
   const int wrong = OffTheirSide(seg, g, 40);

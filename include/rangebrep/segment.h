@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rangebrep/edges.h"
+#include "rangebrep/noise_model.h"
 #include "rangebrep/point_grid.h"
 
 namespace rangebrep {
@@ -119,30 +120,36 @@ void FillSpeckle(const std::vector<uint8_t>& speckle, int passes,
 void RefitRegionPlanes(const PointGrid& grid, double sigmas, double noise_sigma,
                        Segmentation* segmentation);
 
-// Regions split along a crease too shallow for the roof edges (a few
-// degrees under noise). Tried where one plane's rms over the region exceeds
-// min_excess times the noise along its normal: the region's fine-scale
-// normals split in two means, then its pixels by distance to the two parts'
-// planes; the split stands when both parts are single 4-connected pieces of at
-// least min_part_pixels, their planes meet at min_angle_deg or more, and their
-// summed squared residuals are at most 1 - min_rss_drop of one plane's
-// (0.25: an ABW region of one warped plane split to 0.75 of its residual,
-// most true creases on ABW and random scenes to 0.3 or less; hull12's
-// 5.5-degree strip, a tenth of its region, to 0.80, so it stays joined).
+// Regions split along creases too shallow for the roof edges (a few
+// degrees under noise), by model selection at the noise: a region that one
+// plane does not explain within the noise (NoiseModel::WithinNoise at
+// significance) is split into the fewest planes, 2 to max_parts, that each
+// explain their part, leave at least min_gain noise variances less residual
+// a plane added, and meet their nearest other at min_angle_deg or more.
+// The parts come from spherical k-means of the region's normals, refined by
+// distance to their planes, each a single 4-connected piece of at least
+// min_part_pixels. Parts are tried again for up to rounds rounds.
 struct CreaseSplitOptions {
   bool enabled = true;
   int min_part_pixels = 100;
-  double min_excess = 1.1;
-  double min_angle_deg = 2.0;
-  double min_rss_drop = 0.25;
+  double significance = 2.5;
+  // A plane explains its points when at most this share of them lie beyond
+  // three noise limits (mixed pixels at jumps) and the rest within one.
+  double max_outlier_share = 0.02;
+  double min_gain = 25.0;
+  double min_angle_deg = 1.0;
+  int max_parts = 4;
+  int rounds = 2;
   void Check() const;  // throws std::invalid_argument
 };
 
-// Splits the regions of segmentation that have such a crease (normals: a
-// fine scale's; noise_sigma: the depth noise along the ray); regions are
-// numbered in scan order again. Returns how many regions were split.
-int SplitCreasedRegions(const PointGrid& grid, const NormalMap& normals,
-                        double noise_sigma, const CreaseSplitOptions& options,
+// Splits the regions of segmentation that have such a crease (scale: the
+// normals that tell the faces apart; those whose window lies inside the
+// region seed the parts); regions are numbered in scan order again. Returns
+// how many regions were split (a region split in k counts k - 1).
+int SplitCreasedRegions(const PointGrid& grid, const SurfaceScale& scale,
+                        const NoiseModel& noise,
+                        const CreaseSplitOptions& options,
                         Segmentation* segmentation);
 
 enum class BorderKind { kRoof, kJump, kBoth };

@@ -9,6 +9,7 @@
 #include "rangebrep/despeckle.h"
 #include "rangebrep/edges.h"
 #include "rangebrep/lines.h"
+#include "rangebrep/noise_model.h"
 #include "rangebrep/point_grid.h"
 #include "rangebrep/segment.h"
 
@@ -16,6 +17,7 @@ namespace rangebrep {
 
 struct SegmentationOptions {
   DespeckleOptions despeckle;
+  NoiseModelOptions noise;
   // Rounds of FillSpeckle after the regions (0: speckle stays unlabelled).
   int speckle_fill_passes = 3;
   // RefitRegionPlanes on the final regions: points within this many rms of
@@ -54,6 +56,7 @@ struct SegmentationTimings {
 
 struct SegmentationResult {
   std::vector<uint8_t> speckle;  // 1 = a depth that fit no neighbour
+  NoiseModel noise;              // of the image without its speckle
   JumpEdgeMap jumps;
   std::vector<uint8_t> data_border;  // 1 = valid pixel beside missing data
   // Coarse to fine. The finer scales' roof edges are computed only where

@@ -28,6 +28,7 @@ class Stopwatch {
 
 void SegmentationOptions::Check() const {
   despeckle.Check();
+  noise.Check();
   if (speckle_fill_passes < 0 || speckle_fill_passes > 100) {
     throw std::invalid_argument(
         "segmentation: speckle_fill_passes must be 0 to 100");
@@ -63,6 +64,7 @@ SegmentationResult SegmentPointGrid(const PointGrid& input_grid,
   // at the end.
   r.speckle = FindSpeckle(input_grid, options.despeckle);
   const PointGrid grid = WithoutSpeckle(input_grid, r.speckle);
+  r.noise = EstimateNoiseModel(grid, options.noise);
   r.timings.despeckle_ms = clock.LapMs();
   r.jumps = DetectJumpEdges(grid, options.jumps);
   r.timings.jumps_ms = clock.LapMs();
@@ -96,8 +98,8 @@ SegmentationResult SegmentPointGrid(const PointGrid& input_grid,
     RefitRegionPlanes(grid, options.final_refit_sigmas, r.jumps.noise_sigma,
                       &r.segmentation);
   }
-  SplitCreasedRegions(grid, r.scales.back().normals, r.jumps.noise_sigma,
-                      options.crease_split, &r.segmentation);
+  SplitCreasedRegions(grid, r.scales.front(), r.noise, options.crease_split,
+                      &r.segmentation);
   r.timings.roofs_ms = roofs_ms;
   r.timings.regions_ms = clock.LapMs() - roofs_ms;
   r.adjacency = FindAdjacency(grid, r.jumps, r.segmentation, options.adjacency);

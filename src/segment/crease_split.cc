@@ -1,10 +1,10 @@
-// Regions split along a shallow crease: two faces a few degrees apart have
-// no roof edge between them under noise (thesis 3.2.4 finds creases only
-// above its angle threshold), and region growing joins them. One plane then
-// fits neither: two planes fitted to a split of the region's normals (and
-// refined by distance) leave clearly less residual. Each such region is
-// split in two when both parts are connected, large enough, and their
-// planes meet at an angle.
+// Regions split along shallow creases: faces a few degrees apart have no
+// roof edge between them under noise (thesis 3.2.4 finds creases only above
+// its angle threshold), and region growing joins them. Whether a region is
+// one plane or several is decided against the image's noise model: one
+// plane that leaves more residual than the noise explains is replaced by
+// the fewest planes (2 to 4: a hipped roof's four faces) that each explain
+// their part, found from the region's normals and refined by distance.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
@@ -27,243 +27,480 @@ struct PartFit {
   double rss = 0.0;  // sum of squared distances of the part's points
   int count = 0;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  double noise_sigma = 0.0;  // of distances from the plane, over the points
+  // Set by ScoreParts: the mean square distance of the points within three
+  // noise limits of the plane (over the Gaussian's share of it there), and
+  // the share of the points beyond.
+  double trimmed_ms = 0.0;
+  double outlier_share = 0.0;
   bool ok = false;
 };
 
-// The plane of the pixels (listed by index into pixels) in part.
-PartFit FitPart(const PointGrid& grid, const std::vector<int>& pixels,
-                const std::vector<int>& listed,
-                const std::vector<uint8_t>& in_part, uint8_t part) {
-  MomentSums sums;
-  for (int k : listed) {
-    if (in_part[k] != part) continue;
-    if (sums.count == 0) sums.origin = grid.point_cam[pixels[k]];
-    sums.Add(grid.point_cam[pixels[k]]);
+constexpr int kMaxParts = 4;
+
+// The fits of parts 0..k-1 of the listed pixels, in one pass, with their
+// noise.
+void FitParts(const PointGrid& grid, const NoiseModel& noise,
+              const std::vector<int>& pixels, const std::vector<int>& listed,
+              const std::vector<uint8_t>& in_part, int k, PartFit* fits) {
+  MomentSums sums[kMaxParts];
+  NoiseSums noise_sums[kMaxParts];
+  for (int idx : listed) {
+    const uint8_t part = in_part[idx];
+    MomentSums& s = sums[part];
+    const Eigen::Vector3d& point = grid.point_cam[pixels[idx]];
+    if (s.count == 0) s.origin = point;
+    s.Add(point);
+    noise_sums[part].Add(noise, grid.camera, point.z());
   }
-  PartFit fit;
-  double rms = 0.0;
-  fit.count = sums.count;
-  const PointMoments moments = sums.Moments();
-  if (fit.count < 3 || !moments.Fit(grid.camera, &fit.plane, &rms)) return fit;
-  fit.rss = rms * rms * fit.count;
-  fit.centroid = moments.Centroid();
-  fit.ok = true;
-  return fit;
+  for (int part = 0; part < k; ++part) {
+    PartFit& fit = fits[part];
+    fit = PartFit();
+    fit.count = sums[part].count;
+    double rms = 0.0;
+    const PointMoments moments = sums[part].Moments();
+    if (fit.count < 3 || !moments.Fit(grid.camera, &fit.plane, &rms)) continue;
+    fit.rss = rms * rms * fit.count;
+    fit.centroid = moments.Centroid();
+    fit.noise_sigma = noise.NormalSigma(grid.camera, noise_sums[part],
+                                        fit.centroid, fit.plane.normal_cam);
+    fit.ok = true;
+  }
 }
 
-// The largest 4-connected set (neighbours stride pixels apart) of the
-// listed pixels (indices into pixels) in part; the other listed pixels of
-// part leave it (to other_part). scratch: an image of -1, restored on
-// return.
-void KeepLargestComponent(int width, int height, const std::vector<int>& pixels,
-                          const std::vector<int>& listed, int stride,
-                          uint8_t part, uint8_t other_part,
-                          std::vector<uint8_t>* in_part,
-                          std::vector<int>* scratch) {
+// Each part's trimmed mean square and outlier share (PartFit), its limit
+// the noise's at the part's extent (the listed pixels stride apart).
+void ScoreParts(const PointGrid& grid, const NoiseModel& noise,
+                const std::vector<int>& pixels, const std::vector<int>& listed,
+                const std::vector<uint8_t>& in_part, int k, int stride,
+                PartFit* fits) {
+  // E[x^2 | |x| <= 3 sigma] / sigma^2 for a Gaussian.
+  constexpr double kTrimmedVariance = 0.9733;
+  double limit[kMaxParts], sum[kMaxParts] = {}, outliers[kMaxParts] = {};
+  for (int part = 0; part < k; ++part) {
+    limit[part] =
+        3.0 * fits[part].noise_sigma *
+        noise.Planarity(std::sqrt(fits[part].count * stride * stride));
+  }
+  for (int idx : listed) {
+    const uint8_t part = in_part[idx];
+    const double d =
+        std::abs(fits[part].plane.SignedDistance(grid.point_cam[pixels[idx]]));
+    if (d <= limit[part]) {
+      sum[part] += d * d;
+    } else {
+      outliers[part] += 1.0;
+    }
+  }
+  for (int part = 0; part < k; ++part) {
+    PartFit& fit = fits[part];
+    const double inliers = fit.count - outliers[part];
+    fit.trimmed_ms = inliers > 0 ? sum[part] / inliers / kTrimmedVariance : 0.0;
+    fit.outlier_share = fit.count > 0 ? outliers[part] / fit.count : 1.0;
+  }
+}
+
+// The part (of k) whose plane lies nearest point, other than skip.
+uint8_t NearestPlane(const PartFit* fits, int k, const Eigen::Vector3d& point,
+                     int skip = -1) {
+  uint8_t best = 0;
+  double best_distance = -1.0;
+  for (int part = 0; part < k; ++part) {
+    if (part == skip) continue;
+    const double d = std::abs(fits[part].plane.SignedDistance(point));
+    if (best_distance < 0 || d < best_distance) {
+      best = static_cast<uint8_t>(part);
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+// Each part's largest 4-connected piece (neighbours stride pixels apart)
+// stays; the part's other pieces go to the part most of their neighbours
+// are in (the nearest other plane if they touch none). scratch: an image of
+// -1, restored on return. Returns whether every part was one piece already
+// (but for pieces cut off from the rest of the region).
+bool KeepLargestPieces(const PointGrid& grid, const std::vector<int>& pixels,
+                       const std::vector<int>& listed, int stride, int k,
+                       const PartFit* fits, std::vector<uint8_t>* in_part,
+                       std::vector<int>* scratch) {
+  const int width = grid.width, height = grid.height;
   // scratch holds each listed pixel's place in listed (-1 elsewhere).
   for (size_t j = 0; j < listed.size(); ++j) {
     (*scratch)[pixels[listed[j]]] = static_cast<int>(j);
   }
-  std::vector<int> component(listed.size(), -1);
+  auto for_neighbours = [&](int j, auto&& visit) {
+    const int p = pixels[listed[j]];
+    const int u = p % width, v = p / width;
+    const int around[4] = {u >= stride ? p - stride : -1,
+                           u + stride < width ? p + stride : -1,
+                           v >= stride ? p - stride * width : -1,
+                           v + stride < height ? p + stride * width : -1};
+    for (int q : around) {
+      if (q >= 0 && (*scratch)[q] >= 0) visit((*scratch)[q]);
+    }
+  };
+  std::vector<int> piece(listed.size(), -1);
   std::vector<int> queue;
-  int best = -1, best_size = 0, next = 0;
+  int pieces = 0;
+  int best[kMaxParts], best_size[kMaxParts];
+  for (int part = 0; part < k; ++part) best[part] = -1, best_size[part] = 0;
   for (size_t start = 0; start < listed.size(); ++start) {
-    if ((*in_part)[listed[start]] != part || component[start] >= 0) continue;
+    if (piece[start] >= 0) continue;
+    const uint8_t part = (*in_part)[listed[start]];
+    const int id = pieces++;
     queue.assign(1, static_cast<int>(start));
-    component[start] = next;
+    piece[start] = id;
     for (size_t head = 0; head < queue.size(); ++head) {
-      const int p = pixels[listed[queue[head]]];
-      const int u = p % width, v = p / width;
-      const int around[4] = {u >= stride ? p - stride : -1,
-                             u + stride < width ? p + stride : -1,
-                             v >= stride ? p - stride * width : -1,
-                             v + stride < height ? p + stride * width : -1};
-      for (int q : around) {
-        if (q < 0) continue;
-        const int j = (*scratch)[q];
-        if (j < 0 || (*in_part)[listed[j]] != part || component[j] >= 0) {
-          continue;
-        }
-        component[j] = next;
+      for_neighbours(queue[head], [&](int j) {
+        if ((*in_part)[listed[j]] != part || piece[j] >= 0) return;
+        piece[j] = id;
         queue.push_back(j);
+      });
+    }
+    if (static_cast<int>(queue.size()) > best_size[part]) {
+      best[part] = id;
+      best_size[part] = static_cast<int>(queue.size());
+    }
+  }
+  // The votes of each small piece's neighbours outside it.
+  std::vector<std::array<int, kMaxParts>> votes(pieces);
+  for (auto& v : votes) v.fill(0);
+  // (A piece that touches no other part is cut off from the rest of the
+  // region, not by the split: it leaves the part whole.)
+  bool whole = true;
+  for (size_t j = 0; j < listed.size(); ++j) {
+    const uint8_t part = (*in_part)[listed[j]];
+    if (piece[j] == best[part]) continue;
+    for_neighbours(static_cast<int>(j), [&](int i) {
+      if (piece[i] == piece[j]) return;
+      ++votes[piece[j]][(*in_part)[listed[i]]];
+      whole = false;
+    });
+  }
+  if (!whole) {
+    std::vector<uint8_t> moved(listed.size());
+    for (size_t j = 0; j < listed.size(); ++j) {
+      const uint8_t part = (*in_part)[listed[j]];
+      moved[j] = part;
+      if (piece[j] == best[part]) continue;
+      const std::array<int, kMaxParts>& v = votes[piece[j]];
+      int most = -1;
+      for (int other = 0; other < k; ++other) {
+        if (other != part && v[other] > 0 && (most < 0 || v[other] > v[most])) {
+          most = other;
+        }
+      }
+      moved[j] =
+          most >= 0
+              ? static_cast<uint8_t>(most)
+              : NearestPlane(fits, k, grid.point_cam[pixels[listed[j]]], part);
+    }
+    for (size_t j = 0; j < listed.size(); ++j) (*in_part)[listed[j]] = moved[j];
+  }
+  for (size_t j = 0; j < listed.size(); ++j) (*scratch)[pixels[listed[j]]] = -1;
+  return whole;
+}
+
+// k planes by distance from the parts in_part holds, until no pixel
+// changes sides. Each pixel goes to the plane its neighbourhood (the listed
+// pixels within kSmoothRadius listed steps) lies nearest on average: by its
+// own distance alone (k-planes) the noise near a shallow crease picks a
+// side at random, each plane takes the points that happen to lie near it
+// from the other side and turns towards it, and planes a few degrees apart
+// collapse into one. False if a part loses its plane.
+constexpr int kSmoothRadius = 2;
+
+bool RefineByDistance(const PointGrid& grid, const NoiseModel& noise,
+                      const std::vector<int>& pixels,
+                      const std::vector<int>& listed, int stride, int k,
+                      std::vector<uint8_t>* in_part, PartFit* fits) {
+  auto fitted = [&] {
+    FitParts(grid, noise, pixels, listed, *in_part, k, fits);
+    for (int part = 0; part < k; ++part) {
+      if (!fits[part].ok) return false;
+    }
+    return true;
+  };
+  // The listed pixels on a grid of their own (stride apart), over their
+  // bounding box, framed by the radius so window sums need no bounds tests.
+  int u0 = grid.width, v0 = grid.height, u1 = 0, v1 = 0;
+  for (int idx : listed) {
+    const int p = pixels[idx];
+    u0 = std::min(u0, p % grid.width / stride);
+    u1 = std::max(u1, p % grid.width / stride);
+    v0 = std::min(v0, p / grid.width / stride);
+    v1 = std::max(v1, p / grid.width / stride);
+  }
+  if (listed.empty()) return false;
+  const int r = kSmoothRadius;
+  const int bw = u1 - u0 + 1 + 2 * r, bh = v1 - v0 + 1 + 2 * r;
+  std::vector<int> cell(listed.size());
+  for (size_t j = 0; j < listed.size(); ++j) {
+    const int p = pixels[listed[j]];
+    cell[j] = (p / grid.width / stride - v0 + r) * bw +
+              (p % grid.width / stride - u0 + r);
+  }
+  // Per plane: squared distances on the grid, then their summed-area table.
+  std::vector<double> table(static_cast<size_t>(k) * (bw + 1) * (bh + 1));
+  std::vector<double> d2(static_cast<size_t>(bw) * bh);
+  auto at = [&](int part, int x, int y) -> double& {
+    return table[(static_cast<size_t>(part) * (bh + 1) + y) * (bw + 1) + x];
+  };
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    if (!fitted()) return false;
+    for (int part = 0; part < k; ++part) {
+      std::fill(d2.begin(), d2.end(), 0.0);
+      for (size_t j = 0; j < listed.size(); ++j) {
+        const double d =
+            fits[part].plane.SignedDistance(grid.point_cam[pixels[listed[j]]]);
+        d2[cell[j]] = d * d;
+      }
+      for (int y = 0; y < bh; ++y) {
+        double row = 0.0;
+        for (int x = 0; x < bw; ++x) {
+          row += d2[static_cast<size_t>(y) * bw + x];
+          at(part, x + 1, y + 1) = at(part, x + 1, y) + row;
+        }
       }
     }
-    if (static_cast<int>(queue.size()) > best_size) {
-      best = next, best_size = static_cast<int>(queue.size());
+    bool changed = false;
+    for (size_t j = 0; j < listed.size(); ++j) {
+      const int x = cell[j] % bw, y = cell[j] / bw;
+      uint8_t best = 0;
+      double best_sum = 0.0;
+      for (int part = 0; part < k; ++part) {
+        // Unlisted cells add 0 to every plane's sum alike.
+        const double sum = at(part, x + r + 1, y + r + 1) -
+                           at(part, x - r, y + r + 1) -
+                           at(part, x + r + 1, y - r) + at(part, x - r, y - r);
+        if (part == 0 || sum < best_sum) {
+          best = static_cast<uint8_t>(part);
+          best_sum = sum;
+        }
+      }
+      changed |= best != (*in_part)[listed[j]];
+      (*in_part)[listed[j]] = best;
     }
-    ++next;
+    if (!changed) return true;
   }
-  for (size_t j = 0; j < listed.size(); ++j) {
-    if ((*in_part)[listed[j]] == part && component[j] != best) {
-      (*in_part)[listed[j]] = other_part;
-    }
-    (*scratch)[pixels[listed[j]]] = -1;
-  }
+  return fitted();
 }
 
-// Two parts of the listed pixels, two planes, from two first means of
-// their normals (seed): the two means of the normals (spherical k-means),
-// refined by distance to the parts' planes, each part its largest piece.
-// False if a part has no plane.
-bool SplitFromSeeds(const PointGrid& grid, const NormalMap& normals,
-                    const std::vector<int>& pixels,
-                    const std::vector<int>& listed,
-                    const std::vector<int>& with_normal, int stride,
-                    const std::array<Eigen::Vector3f, 2>& seeds,
-                    std::vector<int>* scratch, std::vector<uint8_t>* in_part,
-                    PartFit* fits) {
-  auto normal = [&](int k) -> Eigen::Vector3f {
-    return normals.normal_cam[pixels[k]];
+// k parts of the listed pixels from their normals: spherical k-means seeded
+// by the farthest normals, on the four fifths of the normals nearest the
+// region's mean (those along its border are mixed with the neighbours' by
+// the window and would seed a part of their own), then refined by distance,
+// each part one piece (its other pieces to the nearest other plane), and
+// refined again.
+bool SplitK(const PointGrid& grid, const NoiseModel& noise,
+            const NormalMap& normals, int reach, const std::vector<int>& pixels,
+            const std::vector<int>& listed, int stride, int k,
+            std::vector<int>* scratch, std::vector<uint8_t>* in_part,
+            PartFit* fits) {
+  auto normal = [&](int idx) -> const Eigen::Vector3f& {
+    return normals.normal_cam[pixels[idx]];
   };
-  Eigen::Vector3f mean[2] = {seeds[0], seeds[1]};
-  for (int k : listed) (*in_part)[k] = 0;
-  for (int iteration = 0; iteration < 4; ++iteration) {
-    Eigen::Vector3f sum[2] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
-    for (int k : with_normal) {
-      const uint8_t part = normal(k).dot(mean[1]) > normal(k).dot(mean[0]);
-      (*in_part)[k] = part;
-      sum[part] += normal(k);
-    }
-    if (sum[0].squaredNorm() == 0 || sum[1].squaredNorm() == 0) return false;
-    mean[0] = sum[0].normalized();
-    mean[1] = sum[1].normalized();
-  }
-  for (int iteration = 0; iteration < 3; ++iteration) {
-    for (uint8_t part : {0, 1}) {
-      fits[part] = FitPart(grid, pixels, listed, *in_part, part);
-    }
-    if (!fits[0].ok || !fits[1].ok) return false;
-    for (int k : listed) {
-      const Eigen::Vector3d& point = grid.point_cam[pixels[k]];
-      (*in_part)[k] = std::abs(fits[1].plane.SignedDistance(point)) <
-                      std::abs(fits[0].plane.SignedDistance(point));
+  // The normals whose window lies in the region (its pixels reach pixels
+  // in each direction) are its faces' own; along its border they are mixed
+  // with the neighbours'. The interior ones when there are enough.
+  for (size_t j = 0; j < pixels.size(); ++j) (*scratch)[pixels[j]] = 0;
+  const int w = grid.width, h = grid.height;
+  auto interior = [&](int p) {
+    const int u = p % w, v = p / w;
+    return u >= reach && u + reach < w && v >= reach && v + reach < h &&
+           (*scratch)[p - reach] >= 0 && (*scratch)[p + reach] >= 0 &&
+           (*scratch)[p - reach * w] >= 0 && (*scratch)[p + reach * w] >= 0;
+  };
+  std::vector<std::pair<float, int>> by_distance, inner;
+  Eigen::Vector3f mean = Eigen::Vector3f::Zero(), inner_mean = mean;
+  for (int idx : listed) {
+    if (!normals.has_normal[pixels[idx]]) continue;
+    by_distance.push_back({0.0f, idx});
+    mean += normal(idx);
+    if (interior(pixels[idx])) {
+      inner.push_back({0.0f, idx});
+      inner_mean += normal(idx);
     }
   }
-  // Noise alone splits by distance into interleaved specks; a crease into
-  // two pieces.
-  KeepLargestComponent(grid.width, grid.height, pixels, listed, stride, 0, 1,
-                       in_part, scratch);
-  KeepLargestComponent(grid.width, grid.height, pixels, listed, stride, 1, 0,
-                       in_part, scratch);
-  for (uint8_t part : {0, 1}) {
-    fits[part] = FitPart(grid, pixels, listed, *in_part, part);
+  for (size_t j = 0; j < pixels.size(); ++j) (*scratch)[pixels[j]] = -1;
+  if (static_cast<int>(inner.size()) >= 16 * k) {
+    by_distance.swap(inner);
+    mean = inner_mean;
   }
-  return fits[0].ok && fits[1].ok;
-}
-
-// The split of the listed pixels seeded by the two sides of the normals'
-// principal axis about their mean. (Seeding by the normal farthest from
-// the plane's and the one farthest from that can start a part on a few
-// stray normals along an edge and leave it there: random scenes, large
-// faces found 0.8623 -> 0.8640, a 21-degree crease now split. Trying both
-// and keeping the better split gained 3 more faces of 9,559 for 10% more
-// instructions on ABW image 1.)
-bool SplitListed(const PointGrid& grid, const NormalMap& normals,
-                 const std::vector<int>& pixels, const std::vector<int>& listed,
-                 int stride, std::vector<int>* scratch,
-                 std::vector<uint8_t>* in_part, PartFit* fits) {
-  std::vector<int> with_normal;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (int k : listed) {
-    if (!normals.has_normal[pixels[k]]) continue;
-    with_normal.push_back(k);
-    mean += normals.normal_cam[pixels[k]].cast<double>();
+  if (static_cast<int>(by_distance.size()) < 4 * k) return false;
+  mean.normalize();
+  for (auto& [d, idx] : by_distance) d = 1.0f - normal(idx).dot(mean);
+  const size_t keep = by_distance.size() * 4 / 5;
+  std::nth_element(by_distance.begin(), by_distance.begin() + keep,
+                   by_distance.end());
+  by_distance.resize(keep);
+  // Seeds: the normal farthest from the mean, then each the normal farthest
+  // from the seeds so far.
+  Eigen::Vector3f centre[kMaxParts];
+  centre[0] =
+      normal(std::max_element(by_distance.begin(), by_distance.end())->second);
+  for (int c = 1; c < k; ++c) {
+    float farthest = -1.0f;
+    for (const auto& [d, idx] : by_distance) {
+      float nearest = -2.0f;
+      for (int j = 0; j < c; ++j) {
+        nearest = std::max(nearest, normal(idx).dot(centre[j]));
+      }
+      if (1.0f - nearest > farthest) {
+        farthest = 1.0f - nearest;
+        centre[c] = normal(idx);
+      }
+    }
   }
-  if (with_normal.empty()) return false;
-  mean /= static_cast<double>(with_normal.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (int k : with_normal) {
-    const Eigen::Vector3d d =
-        normals.normal_cam[pixels[k]].cast<double>() - mean;
-    scatter += d * d.transpose();
+  auto nearest_centre = [&](const Eigen::Vector3f& n) {
+    uint8_t best = 0;
+    for (int c = 1; c < k; ++c) {
+      if (n.dot(centre[c]) > n.dot(centre[best]))
+        best = static_cast<uint8_t>(c);
+    }
+    return best;
+  };
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    Eigen::Vector3f sum[kMaxParts];
+    for (int c = 0; c < k; ++c) sum[c].setZero();
+    for (const auto& [d, idx] : by_distance) {
+      sum[nearest_centre(normal(idx))] += normal(idx);
+    }
+    for (int c = 0; c < k; ++c) {
+      if (sum[c].squaredNorm() == 0) return false;
+      centre[c] = sum[c].normalized();
+    }
   }
-  const Eigen::Vector3d axis =
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter)
-          .eigenvectors()
-          .col(2);
-  Eigen::Vector3d side[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  for (int k : with_normal) {
-    const Eigen::Vector3d n = normals.normal_cam[pixels[k]].cast<double>();
-    side[(n - mean).dot(axis) > 0] += n;
+  // The first planes from the pixels whose normals clustered (away from
+  // the creases, where the windows mix the faces' normals), then every
+  // listed pixel to its nearest plane.
+  std::vector<int> core;
+  core.reserve(by_distance.size());
+  for (const auto& [d, idx] : by_distance) {
+    core.push_back(idx);
+    (*in_part)[idx] = nearest_centre(normal(idx));
   }
-  if (side[0].squaredNorm() == 0 || side[1].squaredNorm() == 0) return false;
-  return SplitFromSeeds(
-      grid, normals, pixels, listed, with_normal, stride,
-      {side[0].normalized().cast<float>(), side[1].normalized().cast<float>()},
-      scratch, in_part, fits);
+  FitParts(grid, noise, pixels, core, *in_part, k, fits);
+  for (int c = 0; c < k; ++c) {
+    if (!fits[c].ok) return false;
+  }
+  for (int idx : listed) {
+    (*in_part)[idx] = NearestPlane(fits, k, grid.point_cam[pixels[idx]]);
+  }
+  if (!RefineByDistance(grid, noise, pixels, listed, stride, k, in_part, fits))
+    return false;
+  // Noise alone splits by distance into interleaved specks; creases into
+  // pieces.
+  KeepLargestPieces(grid, pixels, listed, stride, k, fits, in_part, scratch);
+  return RefineByDistance(grid, noise, pixels, listed, stride, k, in_part,
+                          fits);
 }
 
 // The first look at a region takes every kStride-th pixel of every
 // kStride-th row.
 constexpr int kStride = 2;
 
-// Whether (and how) a region's pixels split: in_part 0 or 1 per pixel.
-// First on every other pixel of every other row (a quarter of the work;
-// most regions stop there), then on all of them.
-bool FindSplit(const PointGrid& grid, const NormalMap& normals,
-               const std::vector<int>& pixels, double noise_sigma,
-               const CreaseSplitOptions& options, std::vector<int>* scratch,
-               std::vector<uint8_t>* in_part, PartFit* fits) {
-  if (static_cast<int>(pixels.size()) < 2 * options.min_part_pixels) {
-    return false;
-  }
+// Whether (and how) a region's pixels split into 2 to max_parts planes
+// (in_part per pixel; the count returned, 0 = no split). One plane must not
+// explain the pixels within the noise; the fewest planes that each explain
+// their part, leave significantly less residual (min_gain noise variances a
+// plane more) and each meet their nearest other at min_angle_deg or more,
+// split it. First on every other pixel of every other row (a quarter of the
+// work; most regions stop there), then on all, from the lattice's planes.
+int FindSplit(const PointGrid& grid, const NormalMap& normals, int reach,
+              const std::vector<int>& pixels, const NoiseModel& noise,
+              const CreaseSplitOptions& options, std::vector<int>* scratch,
+              std::vector<uint8_t>* in_part, PartFit* fits) {
+  if (static_cast<int>(pixels.size()) < 2 * options.min_part_pixels) return 0;
   std::vector<int> lattice;
   lattice.reserve(pixels.size() / (kStride * kStride) + 16);
-  for (size_t k = 0; k < pixels.size(); ++k) {
-    const int p = pixels[k];
+  for (size_t j = 0; j < pixels.size(); ++j) {
+    const int p = pixels[j];
     if ((p % grid.width) % kStride == 0 && (p / grid.width) % kStride == 0) {
-      lattice.push_back(static_cast<int>(k));
+      lattice.push_back(static_cast<int>(j));
     }
   }
-  // One plane's residual, against the noise along its normal (a range
-  // sensor's errors lie along the ray): a region that one plane fits to
-  // the noise has no crease to find. (Starts in_part afresh, all 0.)
-  auto one_plane = [&](const std::vector<int>& listed, double* rss) {
-    in_part->assign(pixels.size(), 0);
-    const PartFit fit = FitPart(grid, pixels, listed, *in_part, 0);
-    *rss = fit.rss;
-    if (!fit.ok) return false;
-    const Eigen::Vector3d ray = grid.camera.IsPinhole()
-                                    ? Eigen::Vector3d(fit.centroid.normalized())
-                                    : Eigen::Vector3d::UnitZ();
-    const double noise = noise_sigma * std::abs(fit.plane.normal_cam.dot(ray));
-    return fit.rss >
-           options.min_excess * options.min_excess * noise * noise * fit.count;
+  auto normal_sigma = [](const PartFit& fit) { return fit.noise_sigma; };
+  // Whether a part's plane explains it within the noise; stride: the
+  // listed pixels' spacing (the extent counts every pixel they stand for,
+  // the chi-square slack only the listed ones).
+  // Whether a part's plane explains it within the noise (after ScoreParts):
+  // few points far off it (mixed pixels, outliers) and the rest no farther
+  // than the noise puts them; stride: the listed pixels' spacing (the
+  // extent counts every pixel they stand for, the chi-square slack only the
+  // listed ones).
+  auto explained = [&](const PartFit& fit, int stride) {
+    return fit.outlier_share <= options.max_outlier_share &&
+           fit.trimmed_ms <=
+               noise.PlanarLimit(fit.noise_sigma,
+                                 std::sqrt(fit.count * stride * stride),
+                                 fit.count, options.significance);
   };
-  // The two planes meet at an angle and leave clearly less residual.
-  auto passes = [&](double rss_one) {
-    const double angle_deg =
-        std::acos(std::min(1.0, std::abs(fits[0].plane.normal_cam.dot(
-                                    fits[1].plane.normal_cam)))) *
-        180.0 / M_PI;
-    return angle_deg >= options.min_angle_deg &&
-           fits[0].rss + fits[1].rss <= (1.0 - options.min_rss_drop) * rss_one;
+
+  in_part->assign(pixels.size(), 0);
+  PartFit one;
+  FitParts(grid, noise, pixels, lattice, *in_part, 1, &one);
+  // One plane is tried on all its points: outliers (mixed pixels) may make
+  // a region a candidate, but its parts must each be explained without
+  // them.
+  one.trimmed_ms = one.rss / std::max(1, one.count);
+  if (!one.ok || explained(one, kStride)) return 0;
+  const double sigma = normal_sigma(one);
+  auto passes = [&](int k, int stride) {
+    double rss = 0.0;
+    for (int part = 0; part < k; ++part) {
+      const PartFit& fit = fits[part];
+      if (fit.count * stride * stride < options.min_part_pixels ||
+          !explained(fit, stride)) {
+        return false;
+      }
+      double nearest_deg = 180.0;
+      for (int other = 0; other < k; ++other) {
+        if (other == part) continue;
+        const double c = std::min(
+            1.0,
+            std::abs(fit.plane.normal_cam.dot(fits[other].plane.normal_cam)));
+        nearest_deg = std::min(nearest_deg, std::acos(c) * 180.0 / M_PI);
+      }
+      if (nearest_deg < options.min_angle_deg) return false;
+      rss += fit.rss;
+    }
+    // What one plane leaves over the k planes, in its noise variances.
+    return (one.rss - rss) / (sigma * sigma) >= options.min_gain * (k - 1);
   };
-  double rss_one = 0.0;
-  if (!one_plane(lattice, &rss_one) ||
-      !SplitListed(grid, normals, pixels, lattice, kStride, scratch, in_part,
-                   fits) ||
-      kStride * kStride * std::min(fits[0].count, fits[1].count) <
-          options.min_part_pixels ||
-      !passes(rss_one)) {
-    return false;
+  for (int k = 2; k <= options.max_parts; ++k) {
+    if (!SplitK(grid, noise, normals, reach, pixels, lattice, kStride, k,
+                scratch, in_part, fits)) {
+      continue;
+    }
+    ScoreParts(grid, noise, pixels, lattice, *in_part, k, kStride, fits);
+    if (!passes(k, kStride)) continue;
+    // All the pixels, from the lattice's planes.
+    std::vector<int> everyone(pixels.size());
+    for (size_t j = 0; j < pixels.size(); ++j) {
+      everyone[j] = static_cast<int>(j);
+      (*in_part)[j] = NearestPlane(fits, k, grid.point_cam[pixels[j]]);
+    }
+    FitParts(grid, noise, pixels, everyone,
+             std::vector<uint8_t>(pixels.size(), 0), 1, &one);
+    if (!RefineByDistance(grid, noise, pixels, everyone, 1, k, in_part, fits)) {
+      return 0;
+    }
+    // Specks of noise across the borders go to the side around them (specks
+    // within specks take a few rounds); then every part must be one piece.
+    bool whole = false;
+    for (int round = 0; round < 16 && !whole; ++round) {
+      whole = KeepLargestPieces(grid, pixels, everyone, 1, k, fits, in_part,
+                                scratch);
+    }
+    if (!whole) return 0;
+    FitParts(grid, noise, pixels, everyone, *in_part, k, fits);
+    ScoreParts(grid, noise, pixels, everyone, *in_part, k, 1, fits);
+    return passes(k, 1) ? k : 0;
   }
-  std::vector<int> everyone(pixels.size());
-  for (size_t k = 0; k < pixels.size(); ++k) everyone[k] = static_cast<int>(k);
-  if (!one_plane(everyone, &rss_one) ||
-      !SplitListed(grid, normals, pixels, everyone, 1, scratch, in_part,
-                   fits) ||
-      std::min(fits[0].count, fits[1].count) < options.min_part_pixels) {
-    return false;
-  }
-  // Both parts one piece each (the second may have been cut by the first).
-  std::vector<uint8_t> check = *in_part;
-  KeepLargestComponent(grid.width, grid.height, pixels, everyone, 1, 1, 2,
-                       &check, scratch);
-  for (uint8_t part : check) {
-    if (part == 2) return false;
-  }
-  return passes(rss_one);
+  return 0;
 }
 
 }  // namespace
@@ -275,26 +512,36 @@ void CreaseSplitOptions::Check() const {
   if (!(min_angle_deg >= 0 && min_angle_deg < 90)) {
     throw std::invalid_argument("crease split: min_angle_deg not in [0, 90)");
   }
-  if (!(min_excess >= 0)) {
-    throw std::invalid_argument("crease split: min_excess < 0");
+  if (!(max_outlier_share >= 0 && max_outlier_share <= 1)) {
+    throw std::invalid_argument(
+        "crease split: max_outlier_share not in [0, 1]");
   }
-  if (!(min_rss_drop >= 0 && min_rss_drop <= 1)) {
-    throw std::invalid_argument("crease split: min_rss_drop not in [0, 1]");
+  if (!(significance >= 0) || !(min_gain >= 0)) {
+    throw std::invalid_argument(
+        "crease split: significance and min_gain must be >= 0");
+  }
+  if (max_parts < 2 || max_parts > kMaxParts) {
+    throw std::invalid_argument("crease split: max_parts must be 2 to 4");
+  }
+  if (rounds < 1 || rounds > 10) {
+    throw std::invalid_argument("crease split: rounds must be 1 to 10");
   }
 }
 
-int SplitCreasedRegions(const PointGrid& grid, const NormalMap& normals,
-                        double noise_sigma, const CreaseSplitOptions& options,
-                        Segmentation* segmentation) {
-  options.Check();
-  if (!options.enabled) return 0;
+namespace {
+
+// One round: each region (of those marked in tried, by label) split once
+// where it has a crease; tried is then 1 for the labels of the parts.
+int SplitRound(const PointGrid& grid, const NormalMap& normals, int reach,
+               const NoiseModel& noise, const CreaseSplitOptions& options,
+               std::vector<uint8_t>& tried, Segmentation* segmentation) {
   std::vector<Region>& regions = segmentation->regions;
   std::vector<int>& labels = segmentation->labels;
   // The pixels of the regions large enough to split.
   std::vector<std::vector<int>> pixels(regions.size());
   std::vector<uint8_t> large(regions.size() + 1, 0);
   for (size_t r = 0; r < regions.size(); ++r) {
-    if (regions[r].pixel_count >= 2 * options.min_part_pixels) {
+    if (tried[r + 1] && regions[r].pixel_count >= 2 * options.min_part_pixels) {
       large[r + 1] = 1;
       pixels[r].reserve(regions[r].pixel_count);
     }
@@ -308,25 +555,38 @@ int SplitCreasedRegions(const PointGrid& grid, const NormalMap& normals,
   int splits = 0;
   const size_t count = regions.size();
   for (size_t r = 0; r < count; ++r) {
-    PartFit fits[2];
-    if (!FindSplit(grid, normals, pixels[r], noise_sigma, options, &scratch,
-                   &in_part, fits)) {
+    PartFit fits[kMaxParts];
+    const int parts = tried[r + 1]
+                          ? FindSplit(grid, normals, reach, pixels[r], noise,
+                                      options, &scratch, &in_part, fits)
+                          : 0;
+    if (parts == 0) {
+      tried[r + 1] = 0;
       continue;
     }
-    Region part = regions[r];
-    part.label = static_cast<int>(regions.size()) + 1;
-    for (int p = 0; p < 2; ++p) {
-      Region& region = p == 0 ? regions[r] : part;
-      region.plane = fits[p].plane;
-      region.rms_residual = std::sqrt(fits[p].rss / fits[p].count);
-      region.fit_count = fits[p].count;
-      region.centroid_cam = fits[p].centroid;
+    // Part 0 keeps the region's label, the others get new ones.
+    int label_of[kMaxParts];
+    for (int p = 0; p < parts; ++p) {
+      Region part = regions[r];
+      if (p > 0) {
+        part.label = static_cast<int>(regions.size()) + 1;
+        tried.push_back(1);
+      }
+      part.plane = fits[p].plane;
+      part.rms_residual = std::sqrt(fits[p].rss / fits[p].count);
+      part.fit_count = fits[p].count;
+      part.centroid_cam = fits[p].centroid;
+      label_of[p] = part.label;
+      if (p == 0) {
+        regions[r] = part;
+      } else {
+        regions.push_back(part);
+      }
     }
     for (size_t k = 0; k < pixels[r].size(); ++k) {
-      if (in_part[k] == 1) labels[pixels[r][k]] = part.label;
+      labels[pixels[r][k]] = label_of[in_part[k]];
     }
-    regions.push_back(part);
-    ++splits;
+    splits += parts - 1;
   }
   if (splits == 0) return 0;
   // Numbered in scan order again.
@@ -341,6 +601,11 @@ int SplitCreasedRegions(const PointGrid& grid, const NormalMap& normals,
     }
     l = renumber[l];
   }
+  std::vector<uint8_t> renumbered_tried(ordered.size() + 1, 0);
+  for (size_t l = 1; l < renumber.size(); ++l) {
+    if (renumber[l] > 0) renumbered_tried[renumber[l]] = tried[l];
+  }
+  tried = std::move(renumbered_tried);
   // Pixel counts from the labels (invalid pixels the region held stay with
   // its first part).
   for (Region& region : ordered) region.pixel_count = 0;
@@ -348,6 +613,28 @@ int SplitCreasedRegions(const PointGrid& grid, const NormalMap& normals,
     if (l > 0) ++ordered[l - 1].pixel_count;
   }
   regions = std::move(ordered);
+  return splits;
+}
+
+}  // namespace
+
+int SplitCreasedRegions(const PointGrid& grid, const SurfaceScale& scale,
+                        const NoiseModel& noise,
+                        const CreaseSplitOptions& options,
+                        Segmentation* segmentation) {
+  options.Check();
+  if (!options.enabled) return 0;
+  // Every region first; then only the parts of those split (a hipped roof's
+  // four faces in one region take two rounds).
+  std::vector<uint8_t> tried(segmentation->regions.size() + 1, 1);
+  tried[0] = 0;
+  int splits = 0;
+  for (int round = 0; round < options.rounds; ++round) {
+    const int split = SplitRound(grid, scale.normals, scale.window / 2, noise,
+                                 options, tried, segmentation);
+    if (split == 0) break;
+    splits += split;
+  }
   return splits;
 }
 
