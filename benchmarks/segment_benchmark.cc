@@ -83,8 +83,8 @@ void BM_Regions(benchmark::State& state) {
   REQUIRE_INPUT(state, grid);
   const SegmentationResult whole = SegmentPointGrid(*grid);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        SegmentRegions(*grid, whole.jumps, whole.scales, RegionOptions()));
+    benchmark::DoNotOptimize(SegmentRegions(*grid, whole.jumps, whole.noise,
+                                            whole.scales, RegionOptions()));
   }
 }
 

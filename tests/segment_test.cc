@@ -36,7 +36,7 @@ Segmentation Segment(const PointGrid& g, std::vector<int> windows = {9, 5},
     scale.roofs = DetectRoofEdges(scale.normals, jumps, window);
     scales.push_back(std::move(scale));
   }
-  return SegmentRegions(g, jumps, scales, options);
+  return SegmentRegions(g, jumps, EstimateNoiseModel(g), scales, options);
 }
 
 double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -146,7 +146,8 @@ TEST(Regions, SmallRegionsAreDropped) {
   normal_options.window = 5;
   scale.normals = EstimateNormals(g, jumps, normal_options);
   scale.roofs = DetectRoofEdges(scale.normals, jumps, 5);
-  const Segmentation seg = SegmentRegions(g, jumps, {scale}, options);
+  const Segmentation seg =
+      SegmentRegions(g, jumps, EstimateNoiseModel(g), {scale}, options);
   ASSERT_EQ(seg.regions.size(), 2u);  // the far plane's two sides
   EXPECT_EQ(seg.labels[20 * 60 + 30], 0);
 }
@@ -295,7 +296,7 @@ TEST(SplitCreasedRegions, SplitsAShallowCreaseAndNotNoise) {
     scale.window = normal_options.window;
     scale.normals = EstimateNormals(g, DetectJumpEdges(g), normal_options);
     Segmentation seg = OneRegion(g, Eigen::Vector3d(-0.2, 0, 1));
-    const int splits = SplitCreasedRegions(g, scale, EstimateNoiseModel(g),
+    const int splits = SplitCreasedRegions(g, {scale}, EstimateNoiseModel(g),
                                            CreaseSplitOptions(), &seg);
     if (!creased) {
       EXPECT_EQ(splits, 0);
@@ -357,7 +358,7 @@ TEST(SplitCreasedRegions, StrayNormalsDoNotSeedAPart) {
     }
   }
   Segmentation seg = OneRegion(g, Eigen::Vector3d(-0.3, 0, 1));
-  ASSERT_EQ(SplitCreasedRegions(g, scale, EstimateNoiseModel(g),
+  ASSERT_EQ(SplitCreasedRegions(g, {scale}, EstimateNoiseModel(g),
                                 CreaseSplitOptions(), &seg),
             1);
   ASSERT_EQ(seg.regions.size(), 2u);

@@ -48,6 +48,9 @@ struct RegionOptions {
   double merge_peer_share = 0.25;
   // ... that rms counting up to this many noise sigmas.
   double merge_peer_max_sigmas = 3.0;
+  // Adjacent regions merge when one plane explains both within the noise
+  // (NoiseModel::PlanarLimit at this many standard deviations).
+  double merge_significance = 2.5;
   // Regions grow over the pixels within this many sigmas of their plane,
   // sigma the larger of the fit's rms and the depth noise, measured along
   // the ray at the region's centroid.
@@ -88,6 +91,7 @@ struct SurfaceScale {
 // scales run coarse to fine: each seeds regions only where the coarser
 // ones left pixels unlabelled.
 Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
+                            const NoiseModel& noise,
                             const std::vector<SurfaceScale>& scales,
                             const RegionOptions& options = {});
 
@@ -101,7 +105,8 @@ using ScaleMaker = std::function<const SurfaceScale&(
 
 // The same with scale_count scales made by make, in order.
 Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
-                            int scale_count, const ScaleMaker& make,
+                            const NoiseModel& noise, int scale_count,
+                            const ScaleMaker& make,
                             const RegionOptions& options = {});
 
 // Speckle pixels (FindSpeckle: wrong depths, missing data for the edge maps
@@ -136,21 +141,43 @@ struct CreaseSplitOptions {
   // A plane explains its points when at most this share of them lie beyond
   // three noise limits (mixed pixels at jumps) and the rest within one.
   double max_outlier_share = 0.02;
+  // A region is tried when one plane leaves its points within three noise
+  // limits spread more than the noise does, or more than this share beyond.
+  double candidate_outlier_share = 0.06;
   double min_gain = 25.0;
   double min_angle_deg = 1.0;
+  // On rough data (outliers no plane explains) two planes stand also when
+  // they leave at most 1 - rough_rss_drop of one plane's squared residual
+  // and meet at rough_angle_deg or more (an ABW face of one warped plane
+  // splits to 0.75 of its residual, true creases to 0.3 or less).
+  double rough_rss_drop = 1.0;
+  double rough_angle_deg = 2.0;
   int max_parts = 4;
   int rounds = 2;
   void Check() const;  // throws std::invalid_argument
 };
 
-// Splits the regions of segmentation that have such a crease (scale: the
-// normals that tell the faces apart; those whose window lies inside the
-// region seed the parts); regions are numbered in scan order again. Returns
-// how many regions were split (a region split in k counts k - 1).
-int SplitCreasedRegions(const PointGrid& grid, const SurfaceScale& scale,
+// Splits the regions of segmentation that have such a crease; regions are
+// numbered in scan order again. scales (coarse to fine): the parts are
+// seeded from the coarsest normals whose window lies inside the region (they
+// tell faces a degree apart), else from the finest (they see faces a few
+// pixels wide). Returns how many regions were split (a region split in k
+// counts k - 1).
+int SplitCreasedRegions(const PointGrid& grid,
+                        const std::vector<SurfaceScale>& scales,
                         const NoiseModel& noise,
                         const CreaseSplitOptions& options,
                         Segmentation* segmentation);
+
+// Regions whose plane the noise leaves too uncertain to mean anything: the
+// standard error of their normal, noise / sqrt(N l2) with N their valid
+// pixels and l2 the smaller in-plane variance of their points (a strip is
+// uncertain across), above max_normal_error_deg (0: keep all). Their pixels
+// become unlabelled; the others keep their order, numbered from 1 again.
+// Returns how many were dropped.
+int DropMeaninglessRegions(const PointGrid& grid, const NoiseModel& noise,
+                           double max_normal_error_deg,
+                           Segmentation* segmentation);
 
 enum class BorderKind { kRoof, kJump, kBoth };
 

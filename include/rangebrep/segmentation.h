@@ -26,6 +26,9 @@ struct SegmentationOptions {
   // Then regions with a shallow crease split (on the finest scale's
   // normals).
   CreaseSplitOptions crease_split;
+  // Then regions whose normal the noise leaves more uncertain than this
+  // (degrees; DropMeaninglessRegions) are left unlabelled (0: none).
+  double max_normal_error_deg = 1.2;
   // And the planes of a shallow crease made to meet on its border.
   CreasePlaneOptions crease_planes;
   JumpEdgeOptions jumps;

@@ -140,8 +140,8 @@ std::array<double, 3> FitTerms(const std::vector<Bin>& bins) {
   return candidates[0].coefficients;
 }
 
-// The median, over the k x k windows of the grid, of their rms over what
-// the model predicts for them; 1 with fewer than 10 windows.
+// How the k x k windows of the grid fit planes against what the model
+// predicts for them (their rms over it); 1 with fewer than 10 windows.
 double Planarity(const PointGrid& grid, const NoiseModel& model,
                  const NoiseModelOptions& options, int k) {
   std::vector<double> ratios;
@@ -157,7 +157,14 @@ double Planarity(const PointGrid& grid, const NoiseModel& model,
       ratios.push_back(std::sqrt(fit.rss_z / (fit.count - 3) / predicted));
     }
   }
-  return ratios.size() < 10 ? 1.0 : Median(ratios);
+  if (ratios.size() < 10) return 1.0;
+  // The lower quartile, over where a window of white noise would have it:
+  // windows across edges and creases lie in the upper tail, so the lower
+  // quartile is the planar windows' own.
+  auto quartile = ratios.begin() + ratios.size() / 4;
+  std::nth_element(ratios.begin(), quartile, ratios.end());
+  const double white = 1.0 - 0.674 * std::sqrt(1.0 / (2.0 * (k * k - 3)));
+  return *quartile / white;
 }
 
 }  // namespace

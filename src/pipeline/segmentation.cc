@@ -36,6 +36,10 @@ void SegmentationOptions::Check() const {
   jumps.Check();
   crease_split.Check();
   crease_planes.Check();
+  if (!(max_normal_error_deg >= 0.0 && max_normal_error_deg < 90.0)) {
+    throw std::invalid_argument(
+        "segmentation: max_normal_error_deg must be in [0, 90)");
+  }
   if (!(final_refit_sigmas >= 0.0)) {
     throw std::invalid_argument("segmentation: final_refit_sigmas < 0");
   }
@@ -91,15 +95,17 @@ SegmentationResult SegmentPointGrid(const PointGrid& input_grid,
     roofs_ms += watch.LapMs();
     return scale;
   };
-  r.segmentation =
-      SegmentRegions(grid, r.jumps, scale_count, make, options.regions);
+  r.segmentation = SegmentRegions(grid, r.jumps, r.noise, scale_count, make,
+                                  options.regions);
   FillSpeckle(r.speckle, options.speckle_fill_passes, &r.segmentation);
   if (options.final_refit_sigmas > 0.0) {
     RefitRegionPlanes(grid, options.final_refit_sigmas, r.jumps.noise_sigma,
                       &r.segmentation);
   }
-  SplitCreasedRegions(grid, r.scales.front(), r.noise, options.crease_split,
+  SplitCreasedRegions(grid, r.scales, r.noise, options.crease_split,
                       &r.segmentation);
+  DropMeaninglessRegions(grid, r.noise, options.max_normal_error_deg,
+                         &r.segmentation);
   r.timings.roofs_ms = roofs_ms;
   r.timings.regions_ms = clock.LapMs() - roofs_ms;
   r.adjacency = FindAdjacency(grid, r.jumps, r.segmentation, options.adjacency);

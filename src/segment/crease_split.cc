@@ -38,20 +38,16 @@ struct PartFit {
 
 constexpr int kMaxParts = 4;
 
-// The fits of parts 0..k-1 of the listed pixels, in one pass, with their
-// noise.
-void FitParts(const PointGrid& grid, const NoiseModel& noise,
-              const std::vector<int>& pixels, const std::vector<int>& listed,
+// The fits of parts 0..k-1 of the listed pixels, in one pass.
+void FitParts(const PointGrid& grid, const std::vector<int>& pixels,
+              const std::vector<int>& listed,
               const std::vector<uint8_t>& in_part, int k, PartFit* fits) {
   MomentSums sums[kMaxParts];
-  NoiseSums noise_sums[kMaxParts];
   for (int idx : listed) {
-    const uint8_t part = in_part[idx];
-    MomentSums& s = sums[part];
+    MomentSums& s = sums[in_part[idx]];
     const Eigen::Vector3d& point = grid.point_cam[pixels[idx]];
     if (s.count == 0) s.origin = point;
     s.Add(point);
-    noise_sums[part].Add(noise, grid.camera, point.z());
   }
   for (int part = 0; part < k; ++part) {
     PartFit& fit = fits[part];
@@ -62,18 +58,46 @@ void FitParts(const PointGrid& grid, const NoiseModel& noise,
     if (fit.count < 3 || !moments.Fit(grid.camera, &fit.plane, &rms)) continue;
     fit.rss = rms * rms * fit.count;
     fit.centroid = moments.Centroid();
-    fit.noise_sigma = noise.NormalSigma(grid.camera, noise_sums[part],
-                                        fit.centroid, fit.plane.normal_cam);
     fit.ok = true;
   }
 }
 
-// Each part's trimmed mean square and outlier share (PartFit), its limit
-// the noise's at the part's extent (the listed pixels stride apart).
+// The noise terms of each of a region's pixels (NoiseSums), once.
+struct PixelNoise {
+  std::vector<double> depth_variance, footprint2;
+  PixelNoise(const PointGrid& grid, const NoiseModel& noise,
+             const std::vector<int>& pixels) {
+    depth_variance.reserve(pixels.size());
+    footprint2.reserve(pixels.size());
+    for (int p : pixels) {
+      const double z = grid.point_cam[p].z();
+      const double f = grid.camera.Footprint(z);
+      depth_variance.push_back(noise.DepthVariance(z));
+      footprint2.push_back(f * f);
+    }
+  }
+};
+
+// Each part's noise (PartFit::noise_sigma), then its trimmed mean square
+// and outlier share, its limit the noise's at the part's extent (the listed
+// pixels stride apart).
 void ScoreParts(const PointGrid& grid, const NoiseModel& noise,
-                const std::vector<int>& pixels, const std::vector<int>& listed,
+                const PixelNoise& pixel_noise, const std::vector<int>& pixels,
+                const std::vector<int>& listed,
                 const std::vector<uint8_t>& in_part, int k, int stride,
                 PartFit* fits) {
+  NoiseSums noise_sums[kMaxParts];
+  for (int idx : listed) {
+    NoiseSums& n = noise_sums[in_part[idx]];
+    n.depth_variance += pixel_noise.depth_variance[idx];
+    n.footprint2 += pixel_noise.footprint2[idx];
+    ++n.count;
+  }
+  for (int part = 0; part < k; ++part) {
+    fits[part].noise_sigma =
+        noise.NormalSigma(grid.camera, noise_sums[part], fits[part].centroid,
+                          fits[part].plane.normal_cam);
+  }
   // E[x^2 | |x| <= 3 sigma] / sigma^2 for a Gaussian.
   constexpr double kTrimmedVariance = 0.9733;
   double limit[kMaxParts], sum[kMaxParts] = {}, outliers[kMaxParts] = {};
@@ -204,20 +228,23 @@ bool KeepLargestPieces(const PointGrid& grid, const std::vector<int>& pixels,
 }
 
 // k planes by distance from the parts in_part holds, until no pixel
-// changes sides. Each pixel goes to the plane its neighbourhood (the listed
-// pixels within kSmoothRadius listed steps) lies nearest on average: by its
-// own distance alone (k-planes) the noise near a shallow crease picks a
-// side at random, each plane takes the points that happen to lie near it
-// from the other side and turns towards it, and planes a few degrees apart
-// collapse into one. False if a part loses its plane.
+// changes sides (or one in kSettled). Each pixel goes to the plane its
+// neighbourhood (the listed pixels within kSmoothRadius listed steps) lies
+// nearest on average: by its own distance alone (k-planes) the noise near a
+// shallow crease picks a side at random, each plane takes the points that
+// happen to lie near it from the other side and turns towards it, and planes a
+// few degrees apart collapse into one. False if a part loses its plane.
 constexpr int kSmoothRadius = 2;
+// The planes stand once fewer than one pixel in kSettled changes sides, or
+// after kMaxRounds (the borders have settled within a pixel or two).
+constexpr size_t kSettled = 200;
+constexpr int kMaxRounds = 12;
 
-bool RefineByDistance(const PointGrid& grid, const NoiseModel& noise,
-                      const std::vector<int>& pixels,
+bool RefineByDistance(const PointGrid& grid, const std::vector<int>& pixels,
                       const std::vector<int>& listed, int stride, int k,
                       std::vector<uint8_t>* in_part, PartFit* fits) {
   auto fitted = [&] {
-    FitParts(grid, noise, pixels, listed, *in_part, k, fits);
+    FitParts(grid, pixels, listed, *in_part, k, fits);
     for (int part = 0; part < k; ++part) {
       if (!fits[part].ok) return false;
     }
@@ -234,7 +261,8 @@ bool RefineByDistance(const PointGrid& grid, const NoiseModel& noise,
     v1 = std::max(v1, p / grid.width / stride);
   }
   if (listed.empty()) return false;
-  const int r = kSmoothRadius;
+  // About kSmoothRadius pixels (at least one listed step).
+  const int r = std::max(1, kSmoothRadius / stride);
   const int bw = u1 - u0 + 1 + 2 * r, bh = v1 - v0 + 1 + 2 * r;
   std::vector<int> cell(listed.size());
   for (size_t j = 0; j < listed.size(); ++j) {
@@ -248,10 +276,10 @@ bool RefineByDistance(const PointGrid& grid, const NoiseModel& noise,
   auto at = [&](int part, int x, int y) -> double& {
     return table[(static_cast<size_t>(part) * (bh + 1) + y) * (bw + 1) + x];
   };
-  for (int iteration = 0; iteration < 30; ++iteration) {
+  for (int iteration = 0; iteration < kMaxRounds; ++iteration) {
     if (!fitted()) return false;
     for (int part = 0; part < k; ++part) {
-      std::fill(d2.begin(), d2.end(), 0.0);
+      // (Unlisted cells stay 0: only listed ones are ever written.)
       for (size_t j = 0; j < listed.size(); ++j) {
         const double d =
             fits[part].plane.SignedDistance(grid.point_cam[pixels[listed[j]]]);
@@ -265,7 +293,7 @@ bool RefineByDistance(const PointGrid& grid, const NoiseModel& noise,
         }
       }
     }
-    bool changed = false;
+    size_t changed = 0;
     for (size_t j = 0; j < listed.size(); ++j) {
       const int x = cell[j] % bw, y = cell[j] / bw;
       uint8_t best = 0;
@@ -280,10 +308,12 @@ bool RefineByDistance(const PointGrid& grid, const NoiseModel& noise,
           best_sum = sum;
         }
       }
-      changed |= best != (*in_part)[listed[j]];
+      changed += best != (*in_part)[listed[j]];
       (*in_part)[listed[j]] = best;
     }
-    if (!changed) return true;
+    // Settled: the last few pixels along a shallow crease may swap sides
+    // round after round.
+    if (changed * kSettled <= listed.size()) return true;
   }
   return fitted();
 }
@@ -294,11 +324,10 @@ bool RefineByDistance(const PointGrid& grid, const NoiseModel& noise,
 // the window and would seed a part of their own), then refined by distance,
 // each part one piece (its other pieces to the nearest other plane), and
 // refined again.
-bool SplitK(const PointGrid& grid, const NoiseModel& noise,
-            const NormalMap& normals, int reach, const std::vector<int>& pixels,
-            const std::vector<int>& listed, int stride, int k,
-            std::vector<int>* scratch, std::vector<uint8_t>* in_part,
-            PartFit* fits) {
+bool SplitK(const PointGrid& grid, const NormalMap& normals, int reach,
+            const std::vector<int>& pixels, const std::vector<int>& listed,
+            int stride, int k, std::vector<int>* scratch,
+            std::vector<uint8_t>* in_part, PartFit* fits) {
   auto normal = [&](int idx) -> const Eigen::Vector3f& {
     return normals.normal_cam[pixels[idx]];
   };
@@ -382,50 +411,39 @@ bool SplitK(const PointGrid& grid, const NoiseModel& noise,
     core.push_back(idx);
     (*in_part)[idx] = nearest_centre(normal(idx));
   }
-  FitParts(grid, noise, pixels, core, *in_part, k, fits);
+  FitParts(grid, pixels, core, *in_part, k, fits);
   for (int c = 0; c < k; ++c) {
     if (!fits[c].ok) return false;
   }
   for (int idx : listed) {
     (*in_part)[idx] = NearestPlane(fits, k, grid.point_cam[pixels[idx]]);
   }
-  if (!RefineByDistance(grid, noise, pixels, listed, stride, k, in_part, fits))
+  if (!RefineByDistance(grid, pixels, listed, stride, k, in_part, fits))
     return false;
   // Noise alone splits by distance into interleaved specks; creases into
   // pieces.
   KeepLargestPieces(grid, pixels, listed, stride, k, fits, in_part, scratch);
-  return RefineByDistance(grid, noise, pixels, listed, stride, k, in_part,
-                          fits);
+  return RefineByDistance(grid, pixels, listed, stride, k, in_part, fits);
 }
 
-// The first look at a region takes every kStride-th pixel of every
-// kStride-th row.
-constexpr int kStride = 2;
+// The first look at a region takes a lattice of about kLatticePoints of
+// its pixels (every second, third, ... pixel of every second, third, ...
+// row).
+constexpr int kLatticePoints = 600;
 
 // Whether (and how) a region's pixels split into 2 to max_parts planes
 // (in_part per pixel; the count returned, 0 = no split). One plane must not
 // explain the pixels within the noise; the fewest planes that each explain
 // their part, leave significantly less residual (min_gain noise variances a
 // plane more) and each meet their nearest other at min_angle_deg or more,
-// split it. First on every other pixel of every other row (a quarter of the
-// work; most regions stop there), then on all, from the lattice's planes.
-int FindSplit(const PointGrid& grid, const NormalMap& normals, int reach,
+// split it. First on a lattice of the pixels (most regions stop there),
+// then on all, from the lattice's planes.
+int FindSplit(const PointGrid& grid,
+              const std::vector<const SurfaceScale*>& seeds,
               const std::vector<int>& pixels, const NoiseModel& noise,
               const CreaseSplitOptions& options, std::vector<int>* scratch,
               std::vector<uint8_t>* in_part, PartFit* fits) {
   if (static_cast<int>(pixels.size()) < 2 * options.min_part_pixels) return 0;
-  std::vector<int> lattice;
-  lattice.reserve(pixels.size() / (kStride * kStride) + 16);
-  for (size_t j = 0; j < pixels.size(); ++j) {
-    const int p = pixels[j];
-    if ((p % grid.width) % kStride == 0 && (p / grid.width) % kStride == 0) {
-      lattice.push_back(static_cast<int>(j));
-    }
-  }
-  auto normal_sigma = [](const PartFit& fit) { return fit.noise_sigma; };
-  // Whether a part's plane explains it within the noise; stride: the
-  // listed pixels' spacing (the extent counts every pixel they stand for,
-  // the chi-square slack only the listed ones).
   // Whether a part's plane explains it within the noise (after ScoreParts):
   // few points far off it (mixed pixels, outliers) and the rest no farther
   // than the noise puts them; stride: the listed pixels' spacing (the
@@ -438,67 +456,135 @@ int FindSplit(const PointGrid& grid, const NormalMap& normals, int reach,
                                  std::sqrt(fit.count * stride * stride),
                                  fit.count, options.significance);
   };
-
   in_part->assign(pixels.size(), 0);
+  const PixelNoise pixel_noise(grid, noise, pixels);
+  std::vector<int> everyone(pixels.size());
+  for (size_t j = 0; j < pixels.size(); ++j) everyone[j] = static_cast<int>(j);
+  // A candidate when one plane leaves the points within three noise limits
+  // of it spread more than the noise does (a shallow crease), or leaves
+  // many beyond (a steep one); a few beyond are mixed pixels and outliers,
+  // which no split explains.
   PartFit one;
-  FitParts(grid, noise, pixels, lattice, *in_part, 1, &one);
-  // One plane is tried on all its points: outliers (mixed pixels) may make
-  // a region a candidate, but its parts must each be explained without
-  // them.
-  one.trimmed_ms = one.rss / std::max(1, one.count);
-  if (!one.ok || explained(one, kStride)) return 0;
-  const double sigma = normal_sigma(one);
-  auto passes = [&](int k, int stride) {
-    double rss = 0.0;
+  FitParts(grid, pixels, everyone, *in_part, 1, &one);
+  if (!one.ok) return 0;
+  ScoreParts(grid, noise, pixel_noise, pixels, everyone, *in_part, 1, 1, &one);
+  const double one_limit = noise.PlanarLimit(
+      one.noise_sigma, std::sqrt(one.count), one.count, options.significance);
+  if (one.outlier_share <= options.candidate_outlier_share &&
+      one.trimmed_ms <= one_limit && one.rss / one.count <= one_limit) {
+    return 0;
+  }
+  const int stride = std::max(
+      1, static_cast<int>(std::lround(
+             std::sqrt(static_cast<double>(pixels.size()) / kLatticePoints))));
+  std::vector<int> lattice;
+  lattice.reserve(pixels.size() / (stride * stride) + 16);
+  for (size_t j = 0; j < pixels.size(); ++j) {
+    const int p = pixels[j];
+    if ((p % grid.width) % stride == 0 && (p / grid.width) % stride == 0) {
+      lattice.push_back(static_cast<int>(j));
+    }
+  }
+  // One plane on the lattice, for the lattice's parts to beat; the one on
+  // all the pixels (one) for theirs.
+  PartFit one_lattice;
+  FitParts(grid, pixels, lattice, *in_part, 1, &one_lattice);
+  if (!one_lattice.ok) return 0;
+  const double sigma = one.noise_sigma;
+  // The planarity the image shows at this extent (NoiseModel::Planarity)
+  // hides bends: a V of angle t over L leaves an rms of t L / (8 sqrt 3)
+  // about its plane, so planes nearer than the bend that rms allows are not
+  // told apart (ABW's wall, 300 pixels wide, bends by 2 degrees; ideal
+  // planes by none).
+  const double extent_px = std::sqrt(static_cast<double>(pixels.size()));
+  const double rho = noise.Planarity(extent_px);
+  const double bend_deg =
+      std::atan(8.0 * std::sqrt(3.0) * sigma *
+                std::sqrt(std::max(0.0, rho * rho - 1.0)) /
+                (extent_px * grid.camera.Footprint(one.centroid.z()))) *
+      180.0 / M_PI;
+  const double min_angle_deg = std::max(options.min_angle_deg, bend_deg);
+  // The k planes each explain their part, or (two planes on rough data,
+  // whose outliers no plane explains) leave clearly less residual than one
+  // at a clear angle; and they leave significantly less than base, the one
+  // plane on the same pixels (listed_stride apart), each at an angle to the
+  // nearest other.
+  auto passes = [&](int k, const PartFit& base, int listed_stride) {
+    double rss = 0.0, nearest_deg = 180.0;
+    bool all_explained = true;
     for (int part = 0; part < k; ++part) {
       const PartFit& fit = fits[part];
-      if (fit.count * stride * stride < options.min_part_pixels ||
-          !explained(fit, stride)) {
+      if (fit.count * listed_stride * listed_stride < options.min_part_pixels) {
         return false;
       }
-      double nearest_deg = 180.0;
-      for (int other = 0; other < k; ++other) {
-        if (other == part) continue;
+      all_explained &= explained(fit, listed_stride);
+      for (int other = part + 1; other < k; ++other) {
         const double c = std::min(
             1.0,
             std::abs(fit.plane.normal_cam.dot(fits[other].plane.normal_cam)));
         nearest_deg = std::min(nearest_deg, std::acos(c) * 180.0 / M_PI);
       }
-      if (nearest_deg < options.min_angle_deg) return false;
       rss += fit.rss;
     }
-    // What one plane leaves over the k planes, in its noise variances.
-    return (one.rss - rss) / (sigma * sigma) >= options.min_gain * (k - 1);
+    const bool rough_split = options.rough_rss_drop < 1.0 && k == 2 &&
+                             rss <= (1.0 - options.rough_rss_drop) * base.rss &&
+                             nearest_deg >= options.rough_angle_deg;
+    // What one plane leaves over the k planes, in its noise variances. (On
+    // a lattice the sums stand for listed_stride^2 times as many pixels: the
+    // lattice screens, the full test decides.)
+    return (all_explained || rough_split) && nearest_deg >= min_angle_deg &&
+           (base.rss - rss) / (sigma * sigma) * listed_stride * listed_stride >=
+               options.min_gain * (k - 1);
   };
-  for (int k = 2; k <= options.max_parts; ++k) {
-    if (!SplitK(grid, noise, normals, reach, pixels, lattice, kStride, k,
-                scratch, in_part, fits)) {
-      continue;
+  // Seeded from each scale's normals in turn: the coarse windows tell faces
+  // a degree or two apart, the fine ones see faces a few pixels wide. (If
+  // two planes leave no significantly less residual than one, more planes
+  // are not tried either.)
+  double best_gain = 0.0;
+  auto split_lattice = [&](int k) {
+    for (const SurfaceScale* scale : seeds) {
+      if (!SplitK(grid, scale->normals, scale->window / 2, pixels, lattice,
+                  stride, k, scratch, in_part, fits)) {
+        continue;
+      }
+      ScoreParts(grid, noise, pixel_noise, pixels, lattice, *in_part, k, stride,
+                 fits);
+      double rss = 0.0;
+      for (int part = 0; part < k; ++part) rss += fits[part].rss;
+      best_gain = std::max(best_gain, (one_lattice.rss - rss) /
+                                          (sigma * sigma) * stride * stride);
+      if (passes(k, one_lattice, stride)) return true;
     }
-    ScoreParts(grid, noise, pixels, lattice, *in_part, k, kStride, fits);
-    if (!passes(k, kStride)) continue;
-    // All the pixels, from the lattice's planes.
-    std::vector<int> everyone(pixels.size());
+    return false;
+  };
+  // The full test of the lattice's split of k: all the pixels, from its
+  // planes, refined; every part one piece.
+  auto split_all = [&](int k) {
     for (size_t j = 0; j < pixels.size(); ++j) {
-      everyone[j] = static_cast<int>(j);
       (*in_part)[j] = NearestPlane(fits, k, grid.point_cam[pixels[j]]);
     }
-    FitParts(grid, noise, pixels, everyone,
-             std::vector<uint8_t>(pixels.size(), 0), 1, &one);
-    if (!RefineByDistance(grid, noise, pixels, everyone, 1, k, in_part, fits)) {
-      return 0;
+    if (!RefineByDistance(grid, pixels, everyone, 1, k, in_part, fits)) {
+      return false;
     }
     // Specks of noise across the borders go to the side around them (specks
-    // within specks take a few rounds); then every part must be one piece.
+    // within specks take a few rounds).
     bool whole = false;
     for (int round = 0; round < 16 && !whole; ++round) {
       whole = KeepLargestPieces(grid, pixels, everyone, 1, k, fits, in_part,
                                 scratch);
     }
-    if (!whole) return 0;
-    FitParts(grid, noise, pixels, everyone, *in_part, k, fits);
-    ScoreParts(grid, noise, pixels, everyone, *in_part, k, 1, fits);
-    return passes(k, 1) ? k : 0;
+    if (!whole) return false;
+    FitParts(grid, pixels, everyone, *in_part, k, fits);
+    ScoreParts(grid, noise, pixel_noise, pixels, everyone, *in_part, k, 1,
+               fits);
+    return passes(k, one, 1);
+  };
+  for (int k = 2; k <= options.max_parts; ++k) {
+    if (split_lattice(k)) {
+      if (split_all(k)) return k;
+    } else if (k == 2 && best_gain < options.min_gain) {
+      return 0;
+    }
   }
   return 0;
 }
@@ -520,6 +606,12 @@ void CreaseSplitOptions::Check() const {
     throw std::invalid_argument(
         "crease split: significance and min_gain must be >= 0");
   }
+  if (!(rough_rss_drop >= 0 && rough_rss_drop <= 1) ||
+      !(rough_angle_deg >= 0 && rough_angle_deg < 90)) {
+    throw std::invalid_argument(
+        "crease split: rough_rss_drop not in [0, 1] or rough_angle_deg not "
+        "in [0, 90)");
+  }
   if (max_parts < 2 || max_parts > kMaxParts) {
     throw std::invalid_argument("crease split: max_parts must be 2 to 4");
   }
@@ -532,7 +624,8 @@ namespace {
 
 // One round: each region (of those marked in tried, by label) split once
 // where it has a crease; tried is then 1 for the labels of the parts.
-int SplitRound(const PointGrid& grid, const NormalMap& normals, int reach,
+int SplitRound(const PointGrid& grid,
+               const std::vector<const SurfaceScale*>& seeds,
                const NoiseModel& noise, const CreaseSplitOptions& options,
                std::vector<uint8_t>& tried, Segmentation* segmentation) {
   std::vector<Region>& regions = segmentation->regions;
@@ -557,8 +650,8 @@ int SplitRound(const PointGrid& grid, const NormalMap& normals, int reach,
   for (size_t r = 0; r < count; ++r) {
     PartFit fits[kMaxParts];
     const int parts = tried[r + 1]
-                          ? FindSplit(grid, normals, reach, pixels[r], noise,
-                                      options, &scratch, &in_part, fits)
+                          ? FindSplit(grid, seeds, pixels[r], noise, options,
+                                      &scratch, &in_part, fits)
                           : 0;
     if (parts == 0) {
       tried[r + 1] = 0;
@@ -618,7 +711,8 @@ int SplitRound(const PointGrid& grid, const NormalMap& normals, int reach,
 
 }  // namespace
 
-int SplitCreasedRegions(const PointGrid& grid, const SurfaceScale& scale,
+int SplitCreasedRegions(const PointGrid& grid,
+                        const std::vector<SurfaceScale>& scales,
                         const NoiseModel& noise,
                         const CreaseSplitOptions& options,
                         Segmentation* segmentation) {
@@ -626,12 +720,15 @@ int SplitCreasedRegions(const PointGrid& grid, const SurfaceScale& scale,
   if (!options.enabled) return 0;
   // Every region first; then only the parts of those split (a hipped roof's
   // four faces in one region take two rounds).
+  if (scales.empty()) return 0;
+  std::vector<const SurfaceScale*> seeds = {&scales.front()};
+  if (scales.size() > 1) seeds.push_back(&scales.back());
   std::vector<uint8_t> tried(segmentation->regions.size() + 1, 1);
   tried[0] = 0;
   int splits = 0;
   for (int round = 0; round < options.rounds; ++round) {
-    const int split = SplitRound(grid, scale.normals, scale.window / 2, noise,
-                                 options, tried, segmentation);
+    const int split =
+        SplitRound(grid, seeds, noise, options, tried, segmentation);
     if (split == 0) break;
     splits += split;
   }

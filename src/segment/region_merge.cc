@@ -12,31 +12,43 @@ namespace {
 
 // How well one plane fits two point sets: the larger, over the two, of the
 // mean squared distance to the joint plane relative to what the rougher of
-// the two fits (or the noise) allows. <= 1 means one plane explains both.
-// Pieces of one warped face fit themselves more or less well by chance, so
-// the smoother piece is held to the rougher one's standard, but only when
-// that piece has at least peer_share of its pixels: a small rough blob
-// must not loosen the test for a large smooth face.
-double MergeCost(const RegionFit& a, const RegionFit& b, double noise,
-                 const RegionOptions& options, const Camera& camera,
-                 RegionFit* merged) {
+// the two fits (or the noise there) allows. <= 1 means one plane explains
+// both. Pieces of one warped face fit themselves more or less well by
+// chance, so the smoother piece is held to the rougher one's standard, but
+// only when that piece has at least peer_share of its pixels: a small rough
+// blob must not loosen the test for a large smooth face. The noise is the
+// model's at each region (it grows with depth on a Kinect, with the slope
+// on ABW).
+double MergeCost(const RegionFit& a, const RegionFit& b,
+                 const NoiseModel& noise, const RegionOptions& options,
+                 const Camera& camera, RegionFit* merged) {
   merged->moments = a.moments;
   merged->moments.Merge(b.moments);
   merged->ok = merged->moments.Fit(camera, &merged->plane, &merged->rms);
   if (!merged->ok) return std::numeric_limits<double>::infinity();
   const double share = options.merge_peer_share;
   const int count_a = a.moments.count(), count_b = b.moments.count();
+  auto sigma = [&](const RegionFit& f) {
+    return noise.NormalSigma(camera, f.moments.Centroid(),
+                             merged->plane.normal_cam);
+  };
+  const double sigma_a = sigma(a), sigma_b = sigma(b);
   // A peer rougher than a face can be is two faces merged already: capped,
   // so that merges do not snowball.
-  const double cap = options.merge_peer_max_sigmas * noise;
-  const double peer_a = count_a >= share * count_b ? std::min(a.rms, cap) : 0.0;
-  const double peer_b = count_b >= share * count_a ? std::min(b.rms, cap) : 0.0;
-  auto relative = [&](const RegionFit& f, double peer_rms) {
+  const double peer_a =
+      count_a >= share * count_b
+          ? std::min(a.rms, options.merge_peer_max_sigmas * sigma_a)
+          : 0.0;
+  const double peer_b =
+      count_b >= share * count_a
+          ? std::min(b.rms, options.merge_peer_max_sigmas * sigma_b)
+          : 0.0;
+  auto relative = [&](const RegionFit& f, double peer_rms, double sigma_f) {
     const double allowed =
-        options.merge_rms_factor * std::max({f.rms, peer_rms, noise});
+        options.merge_rms_factor * std::max({f.rms, peer_rms, sigma_f});
     return f.moments.MeanSquaredDistance(merged->plane) / (allowed * allowed);
   };
-  return std::max(relative(a, peer_b), relative(b, peer_a));
+  return std::max(relative(a, peer_b, sigma_a), relative(b, peer_a, sigma_b));
 }
 
 // Whether the 16 pixels from row[0], the one after them and the 16 below
@@ -105,7 +117,7 @@ void EraseSorted(std::vector<int>& list, int x) {
 // lowest cost merges first, costs of pairs touching a merged region are
 // recomputed, until no pair has cost <= 1.
 void MergeCoplanarRegions(const PointGrid& grid, const std::vector<int>& labels,
-                          double noise, const RegionOptions& options,
+                          const NoiseModel& noise, const RegionOptions& options,
                           std::vector<RegionFit>& fits, UnionFind& sets) {
   std::vector<std::vector<int>> neighbours =
       TouchingLabels(labels, grid.width, grid.height, fits.size());

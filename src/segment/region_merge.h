@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "rangebrep/noise_model.h"
 #include "rangebrep/point_grid.h"
 #include "rangebrep/segment.h"
 #include "segment/plane_fit.h"
@@ -49,7 +50,7 @@ class UnionFind {
 // lowest cost merges first, costs of pairs touching a merged region are
 // recomputed, until no pair has cost <= 1.
 void MergeCoplanarRegions(const PointGrid& grid, const std::vector<int>& labels,
-                          double noise, const RegionOptions& options,
+                          const NoiseModel& noise, const RegionOptions& options,
                           std::vector<RegionFit>& fits, UnionFind& sets);
 
 }  // namespace rangebrep::segment_internal

@@ -403,9 +403,10 @@ void ToScanOrder(int n, size_t from, PixelList& pixels, Visit&& visit) {
 class Segmenter {
  public:
   Segmenter(const PointGrid& grid, const JumpEdgeMap& jumps,
-            const RegionOptions& options)
+            const NoiseModel& noise, const RegionOptions& options)
       : grid_(grid),
         jumps_(jumps),
+        noise_(noise),
         options_(options),
         n_(grid.width * grid.height),
         min_pixels_(options.min_region_pixels > 0 ? options.min_region_pixels
@@ -471,8 +472,7 @@ class Segmenter {
   Segmentation Finish() {
     const int seed_count = last_label_;
     UnionFind sets(seed_count + 1);
-    MergeCoplanarRegions(grid_, grown_, jumps_.noise_sigma, options_, fits_,
-                         sets);
+    MergeCoplanarRegions(grid_, grown_, noise_, options_, fits_, sets);
     // Regions too small to keep, counted as merged, give their pixels to
     // their neighbours when all grow once more from their seeds.
     std::vector<int> size = seed_counts_;
@@ -714,6 +714,7 @@ class Segmenter {
 
   const PointGrid& grid_;
   const JumpEdgeMap& jumps_;
+  const NoiseModel& noise_;
   const RegionOptions& options_;
   const int n_;
   const int min_pixels_;
@@ -766,10 +767,11 @@ void RegionOptions::Check() const {
 }
 
 Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
+                            const NoiseModel& noise,
                             const std::vector<SurfaceScale>& scales,
                             const RegionOptions& options) {
   return SegmentRegions(
-      grid, jumps, static_cast<int>(scales.size()),
+      grid, jumps, noise, static_cast<int>(scales.size()),
       [&](int k, const std::vector<uint8_t>&) -> const SurfaceScale& {
         return scales[k];
       },
@@ -777,12 +779,13 @@ Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
 }
 
 Segmentation SegmentRegions(const PointGrid& grid, const JumpEdgeMap& jumps,
-                            int scale_count, const ScaleMaker& make,
+                            const NoiseModel& noise, int scale_count,
+                            const ScaleMaker& make,
                             const RegionOptions& options) {
   options.Check();
   // Coarse to fine: each scale seeds regions where the regions so far leave
   // pixels uncovered; each plane is fitted to its seed pixels.
-  Segmenter segmenter(grid, jumps, options);
+  Segmenter segmenter(grid, jumps, noise, options);
   for (int k = 0; k < scale_count; ++k) {
     // (Before the first scale every usable pixel is uncovered.)
     const std::vector<uint8_t> needed =

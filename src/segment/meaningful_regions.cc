@@ -1,0 +1,83 @@
+// Regions too small for their plane to mean anything at the image's noise
+// leave the segmentation (their pixels unlabelled, as pixels no plane
+// explains): a plane fitted to N points spread with in-plane variances
+// l1 >= l2 tilts by about noise / sqrt(N l2) radians from chance alone, so a
+// region whose normal the noise leaves that uncertain is a fragment (a
+// scanner's column artefact, the rim of a shadow, a speck of clutter), not
+// a face the B-rep should carry.
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "rangebrep/segment.h"
+#include "segment/plane_fit.h"
+
+namespace rangebrep {
+namespace {
+
+using segment_internal::MomentSums;
+
+// The standard error, degrees, of the normal of a plane fitted to points
+// with these moments at this noise (along the normal).
+double NormalErrorDeg(const segment_internal::PointMoments& moments,
+                      double noise_sigma) {
+  if (moments.count() < 3) return 180.0;
+  // The covariance's two largest eigenvalues: the in-plane spread.
+  const Eigen::Vector3d spread =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(moments.Covariance(),
+                                                     Eigen::EigenvaluesOnly)
+          .eigenvalues();
+  const double narrow = spread(1);
+  if (!(narrow > 0.0)) return 180.0;
+  return std::atan(noise_sigma / std::sqrt(moments.count() * narrow)) * 180.0 /
+         M_PI;
+}
+
+}  // namespace
+
+int DropMeaninglessRegions(const PointGrid& grid, const NoiseModel& noise,
+                           double max_normal_error_deg,
+                           Segmentation* segmentation) {
+  if (!(max_normal_error_deg >= 0.0)) {
+    throw std::invalid_argument(
+        "DropMeaninglessRegions: max_normal_error_deg must be >= 0");
+  }
+  if (max_normal_error_deg == 0.0) return 0;
+  std::vector<Region>& regions = segmentation->regions;
+  std::vector<int>& labels = segmentation->labels;
+  std::vector<MomentSums> sums(regions.size());
+  std::vector<NoiseSums> noise_sums(regions.size());
+  for (size_t k = 0; k < regions.size(); ++k) {
+    sums[k].origin = regions[k].centroid_cam;
+  }
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const int l = labels[i];
+    if (l <= 0 || !grid.valid[i]) continue;
+    sums[l - 1].Add(grid.point_cam[i]);
+    noise_sums[l - 1].Add(noise, grid.camera, grid.point_cam[i].z());
+  }
+  std::vector<int> renumber(regions.size() + 1, 0);
+  std::vector<Region> kept;
+  for (size_t k = 0; k < regions.size(); ++k) {
+    const Region& region = regions[k];
+    const double sigma =
+        noise.NormalSigma(grid.camera, noise_sums[k], region.centroid_cam,
+                          region.plane.normal_cam);
+    if (NormalErrorDeg(sums[k].Moments(), sigma) > max_normal_error_deg) {
+      continue;
+    }
+    kept.push_back(region);
+    kept.back().label = static_cast<int>(kept.size());
+    renumber[k + 1] = kept.back().label;
+  }
+  const int dropped = static_cast<int>(regions.size() - kept.size());
+  if (dropped == 0) return 0;
+  for (int& l : labels) {
+    if (l > 0) l = renumber[l];
+  }
+  regions = std::move(kept);
+  return dropped;
+}
+
+}  // namespace rangebrep
