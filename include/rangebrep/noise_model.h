@@ -79,15 +79,16 @@ struct NoiseModel {
   std::string Describe() const;
 };
 
-// Sums of the noise terms over points, for NoiseModel::NormalSigma.
+// The depths of many points, summed for NoiseModel::NormalSigma: the mean
+// of z^2 and z^4 give the mean footprint and depth variance over them.
 struct NoiseSums {
-  double depth_variance = 0.0;  // of DepthVariance(z)
-  double footprint2 = 0.0;      // of Camera::Footprint(z)^2
+  double z2 = 0.0;
+  double z4 = 0.0;
   int count = 0;
-  void Add(const NoiseModel& model, const Camera& camera, double z) {
-    depth_variance += model.DepthVariance(z);
-    const double f = camera.Footprint(z);
-    footprint2 += f * f;
+  void Add(double z) {
+    const double z_squared = z * z;
+    z2 += z_squared;
+    z4 += z_squared * z_squared;
     ++count;
   }
 };

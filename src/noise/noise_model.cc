@@ -146,8 +146,11 @@ double Planarity(const PointGrid& grid, const NoiseModel& model,
                  const NoiseModelOptions& options, int k) {
   std::vector<double> ratios;
   WindowFit fit;
+  // (Small windows on a chessboard's black squares where there are plenty.)
+  const bool all = k > 8 || grid.CountValid() < 2 * 1000 * k * k;
   for (int v = 0; v + k <= grid.height; v += k) {
     for (int u = 0; u + k <= grid.width; u += k) {
+      if (!all && (u / k + v / k) % 2 != 0) continue;
       if (!FitWindow(grid, u, v, k, &fit)) continue;
       if (SlantDeg(grid.camera, fit) > options.max_slant_deg) continue;
       const double depth = model.DepthSigma(fit.z);
@@ -200,9 +203,15 @@ double NoiseModel::NormalSigma(const Camera& camera, const NoiseSums& sums,
                                   : Eigen::Vector3d::UnitZ();
   const double c = std::min(1.0, std::abs(normal_cam.dot(ray)));
   const double n = sums.count;
-  return std::sqrt(sums.depth_variance / n * c * c +
-                   sigma_lateral * sigma_lateral * sums.footprint2 / n *
-                       (1.0 - c * c));
+  const double depth_variance =
+      std::max(sigma_depth * sigma_depth + sigma_z2 * sigma_z2 * sums.z4 / n,
+               quantisation * quantisation / 12.0);
+  // Footprint(z)^2: z^2 / (fx fy) for a pinhole, constant otherwise.
+  const double footprint2 = camera.IsPinhole()
+                                ? sums.z2 / n / (camera.fx * camera.fy)
+                                : camera.pixel_size * camera.pixel_size;
+  return std::sqrt(depth_variance * c * c +
+                   sigma_lateral * sigma_lateral * footprint2 * (1.0 - c * c));
 }
 
 double NoiseModel::Planarity(double extent_px) const {
@@ -248,8 +257,13 @@ NoiseModel EstimateNoiseModel(const PointGrid& grid,
   constexpr int kTile = 5;
   std::vector<WindowFit> tiles;
   WindowFit fit;
+  // Every other tile, as on a chessboard's black squares, where that still
+  // leaves some 2,500: half the work (an image with fewer valid pixels takes
+  // them all, or the depth bins go thin).
+  const bool all_tiles = grid.CountValid() < 2 * 2500 * kTile * kTile;
   for (int v = 0; v + kTile <= grid.height; v += kTile) {
     for (int u = 0; u + kTile <= grid.width; u += kTile) {
+      if (!all_tiles && (u / kTile + v / kTile) % 2 != 0) continue;
       if (!FitWindow(grid, u, v, kTile, &fit)) continue;
       if (SlantDeg(grid.camera, fit) > options.max_slant_deg) continue;
       tiles.push_back(fit);

@@ -37,6 +37,8 @@ struct PartFit {
 };
 
 constexpr int kMaxParts = 4;
+// E[x^2 | |x| <= 3 sigma] / sigma^2 for a Gaussian.
+constexpr double kTrimmedVariance = 0.9733;
 
 // The fits of parts 0..k-1 of the listed pixels, in one pass.
 void FitParts(const PointGrid& grid, const std::vector<int>& pixels,
@@ -62,44 +64,22 @@ void FitParts(const PointGrid& grid, const std::vector<int>& pixels,
   }
 }
 
-// The noise terms of each of a region's pixels (NoiseSums), once.
-struct PixelNoise {
-  std::vector<double> depth_variance, footprint2;
-  PixelNoise(const PointGrid& grid, const NoiseModel& noise,
-             const std::vector<int>& pixels) {
-    depth_variance.reserve(pixels.size());
-    footprint2.reserve(pixels.size());
-    for (int p : pixels) {
-      const double z = grid.point_cam[p].z();
-      const double f = grid.camera.Footprint(z);
-      depth_variance.push_back(noise.DepthVariance(z));
-      footprint2.push_back(f * f);
-    }
-  }
-};
-
 // Each part's noise (PartFit::noise_sigma), then its trimmed mean square
 // and outlier share, its limit the noise's at the part's extent (the listed
 // pixels stride apart).
 void ScoreParts(const PointGrid& grid, const NoiseModel& noise,
-                const PixelNoise& pixel_noise, const std::vector<int>& pixels,
-                const std::vector<int>& listed,
+                const std::vector<int>& pixels, const std::vector<int>& listed,
                 const std::vector<uint8_t>& in_part, int k, int stride,
                 PartFit* fits) {
   NoiseSums noise_sums[kMaxParts];
   for (int idx : listed) {
-    NoiseSums& n = noise_sums[in_part[idx]];
-    n.depth_variance += pixel_noise.depth_variance[idx];
-    n.footprint2 += pixel_noise.footprint2[idx];
-    ++n.count;
+    noise_sums[in_part[idx]].Add(grid.point_cam[pixels[idx]].z());
   }
   for (int part = 0; part < k; ++part) {
     fits[part].noise_sigma =
         noise.NormalSigma(grid.camera, noise_sums[part], fits[part].centroid,
                           fits[part].plane.normal_cam);
   }
-  // E[x^2 | |x| <= 3 sigma] / sigma^2 for a Gaussian.
-  constexpr double kTrimmedVariance = 0.9733;
   double limit[kMaxParts], sum[kMaxParts] = {}, outliers[kMaxParts] = {};
   for (int part = 0; part < k; ++part) {
     limit[part] =
@@ -236,9 +216,11 @@ bool KeepLargestPieces(const PointGrid& grid, const std::vector<int>& pixels,
 // few degrees apart collapse into one. False if a part loses its plane.
 constexpr int kSmoothRadius = 2;
 // The planes stand once fewer than one pixel in kSettled changes sides, or
-// after kMaxRounds (the borders have settled within a pixel or two).
+// after kMaxRounds (the borders have settled within a pixel or two; a
+// lattice, which only screens, after kMaxLatticeRounds).
 constexpr size_t kSettled = 200;
 constexpr int kMaxRounds = 12;
+constexpr int kMaxLatticeRounds = 6;
 
 bool RefineByDistance(const PointGrid& grid, const std::vector<int>& pixels,
                       const std::vector<int>& listed, int stride, int k,
@@ -276,7 +258,8 @@ bool RefineByDistance(const PointGrid& grid, const std::vector<int>& pixels,
   auto at = [&](int part, int x, int y) -> double& {
     return table[(static_cast<size_t>(part) * (bh + 1) + y) * (bw + 1) + x];
   };
-  for (int iteration = 0; iteration < kMaxRounds; ++iteration) {
+  const int max_rounds = stride > 1 ? kMaxLatticeRounds : kMaxRounds;
+  for (int iteration = 0; iteration < max_rounds; ++iteration) {
     if (!fitted()) return false;
     for (int part = 0; part < k; ++part) {
       // (Unlisted cells stay 0: only listed ones are ever written.)
@@ -322,8 +305,7 @@ bool RefineByDistance(const PointGrid& grid, const std::vector<int>& pixels,
 // by the farthest normals, on the four fifths of the normals nearest the
 // region's mean (those along its border are mixed with the neighbours' by
 // the window and would seed a part of their own), then refined by distance,
-// each part one piece (its other pieces to the nearest other plane), and
-// refined again.
+// each part one piece (its other pieces to the side around them).
 bool SplitK(const PointGrid& grid, const NormalMap& normals, int reach,
             const std::vector<int>& pixels, const std::vector<int>& listed,
             int stride, int k, std::vector<int>* scratch,
@@ -423,13 +405,19 @@ bool SplitK(const PointGrid& grid, const NormalMap& normals, int reach,
   // Noise alone splits by distance into interleaved specks; creases into
   // pieces.
   KeepLargestPieces(grid, pixels, listed, stride, k, fits, in_part, scratch);
-  return RefineByDistance(grid, pixels, listed, stride, k, in_part, fits);
+  FitParts(grid, pixels, listed, *in_part, k, fits);
+  for (int c = 0; c < k; ++c) {
+    if (!fits[c].ok) return false;
+  }
+  return true;
 }
 
 // The first look at a region takes a lattice of about kLatticePoints of
 // its pixels (every second, third, ... pixel of every second, third, ...
 // row).
 constexpr int kLatticePoints = 600;
+// More than two planes are tried when two remove this share of one's excess.
+constexpr double kMinExcessRemoved = 0.10;
 
 // Whether (and how) a region's pixels split into 2 to max_parts planes
 // (in_part per pixel; the count returned, 0 = no split). One plane must not
@@ -457,23 +445,13 @@ int FindSplit(const PointGrid& grid,
                                  fit.count, options.significance);
   };
   in_part->assign(pixels.size(), 0);
-  const PixelNoise pixel_noise(grid, noise, pixels);
   std::vector<int> everyone(pixels.size());
   for (size_t j = 0; j < pixels.size(); ++j) everyone[j] = static_cast<int>(j);
-  // A candidate when one plane leaves the points within three noise limits
-  // of it spread more than the noise does (a shallow crease), or leaves
-  // many beyond (a steep one); a few beyond are mixed pixels and outliers,
-  // which no split explains.
+  // One plane on all the pixels (the region is a candidate: Candidates).
   PartFit one;
   FitParts(grid, pixels, everyone, *in_part, 1, &one);
   if (!one.ok) return 0;
-  ScoreParts(grid, noise, pixel_noise, pixels, everyone, *in_part, 1, 1, &one);
-  const double one_limit = noise.PlanarLimit(
-      one.noise_sigma, std::sqrt(one.count), one.count, options.significance);
-  if (one.outlier_share <= options.candidate_outlier_share &&
-      one.trimmed_ms <= one_limit && one.rss / one.count <= one_limit) {
-    return 0;
-  }
+  ScoreParts(grid, noise, pixels, everyone, *in_part, 1, 1, &one);
   const int stride = std::max(
       1, static_cast<int>(std::lround(
              std::sqrt(static_cast<double>(pixels.size()) / kLatticePoints))));
@@ -536,23 +514,40 @@ int FindSplit(const PointGrid& grid,
            (base.rss - rss) / (sigma * sigma) * listed_stride * listed_stride >=
                options.min_gain * (k - 1);
   };
+  // How far the points within three noise limits spread beyond what the
+  // noise allows, summed (what the planes must remove to explain them).
+  auto excess = [&](const PartFit& fit, int listed_stride) {
+    const double limit = noise.PlanarLimit(
+        fit.noise_sigma, std::sqrt(fit.count * listed_stride * listed_stride),
+        fit.count, options.significance);
+    return std::max(0.0, fit.trimmed_ms - limit) * fit.count;
+  };
+  ScoreParts(grid, noise, pixels, lattice, *in_part, 1, stride, &one_lattice);
+  const double excess_one = excess(one_lattice, stride);
   // Seeded from each scale's normals in turn: the coarse windows tell faces
-  // a degree or two apart, the fine ones see faces a few pixels wide. (If
-  // two planes leave no significantly less residual than one, more planes
-  // are not tried either.)
-  double best_gain = 0.0;
+  // a degree or two apart, the fine ones see faces a few pixels wide. More
+  // planes are tried only when two leave significantly less residual than
+  // one and remove a good part of its excess (a hipped roof's two halves
+  // remove about half; two planes on a rough face, outliers or a warp, hardly
+  // any).
+  double best_gain = 0.0, best_removed = 0.0;
   auto split_lattice = [&](int k) {
     for (const SurfaceScale* scale : seeds) {
+      // (Faces a few pixels wide are one side of a split in two.)
+      if (k > 2 && scale != seeds.front()) continue;
       if (!SplitK(grid, scale->normals, scale->window / 2, pixels, lattice,
                   stride, k, scratch, in_part, fits)) {
         continue;
       }
-      ScoreParts(grid, noise, pixel_noise, pixels, lattice, *in_part, k, stride,
-                 fits);
+      ScoreParts(grid, noise, pixels, lattice, *in_part, k, stride, fits);
       double rss = 0.0;
       for (int part = 0; part < k; ++part) rss += fits[part].rss;
       best_gain = std::max(best_gain, (one_lattice.rss - rss) /
                                           (sigma * sigma) * stride * stride);
+      if (k == 2 && excess_one > 0.0) {
+        const double left = excess(fits[0], stride) + excess(fits[1], stride);
+        best_removed = std::max(best_removed, 1.0 - left / excess_one);
+      }
       if (passes(k, one_lattice, stride)) return true;
     }
     return false;
@@ -575,14 +570,14 @@ int FindSplit(const PointGrid& grid,
     }
     if (!whole) return false;
     FitParts(grid, pixels, everyone, *in_part, k, fits);
-    ScoreParts(grid, noise, pixel_noise, pixels, everyone, *in_part, k, 1,
-               fits);
+    ScoreParts(grid, noise, pixels, everyone, *in_part, k, 1, fits);
     return passes(k, one, 1);
   };
   for (int k = 2; k <= options.max_parts; ++k) {
     if (split_lattice(k)) {
       if (split_all(k)) return k;
-    } else if (k == 2 && best_gain < options.min_gain) {
+    } else if (k == 2 && (best_gain < options.min_gain ||
+                          best_removed < kMinExcessRemoved)) {
       return 0;
     }
   }
@@ -622,34 +617,102 @@ void CreaseSplitOptions::Check() const {
 
 namespace {
 
+// Which regions (by label; those marked in tried, large enough) to try: one
+// plane leaves the points within three noise limits of it spread more than
+// the noise does, or all of them (a shallow crease), or leaves many beyond
+// (a steep one); a few beyond are mixed pixels and outliers, which no split
+// explains. Two passes over the labels, so that only the candidates' pixels
+// are listed.
+std::vector<uint8_t> Candidates(const PointGrid& grid, const NoiseModel& noise,
+                                const CreaseSplitOptions& options,
+                                const std::vector<uint8_t>& tried,
+                                const Segmentation& segmentation) {
+  const std::vector<Region>& regions = segmentation.regions;
+  const std::vector<int>& labels = segmentation.labels;
+  const size_t count = regions.size();
+  std::vector<uint8_t> large(count + 1, 0);
+  for (size_t r = 0; r < count; ++r) {
+    large[r + 1] =
+        tried[r + 1] && regions[r].pixel_count >= 2 * options.min_part_pixels;
+  }
+  std::vector<MomentSums> sums(count + 1);
+  std::vector<NoiseSums> noise_sums(count + 1);
+  for (size_t r = 0; r < count; ++r)
+    sums[r + 1].origin = regions[r].centroid_cam;
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const int l = labels[i];
+    if (l <= 0 || !large[l] || !grid.valid[i]) continue;
+    sums[l].Add(grid.point_cam[i]);
+    noise_sums[l].Add(grid.point_cam[i].z());
+  }
+  std::vector<Plane> plane(count + 1);
+  std::vector<double> limit(count + 1, 0.0), sigma(count + 1, 0.0);
+  for (size_t l = 1; l <= count; ++l) {
+    if (!large[l]) continue;
+    const PointMoments moments = sums[l].Moments();
+    double rms = 0.0;
+    if (moments.count() < 3 || !moments.Fit(grid.camera, &plane[l], &rms)) {
+      large[l] = 0;
+      continue;
+    }
+    sigma[l] = noise.NormalSigma(grid.camera, noise_sums[l], moments.Centroid(),
+                                 plane[l].normal_cam);
+    limit[l] = 3.0 * sigma[l] * noise.Planarity(std::sqrt(moments.count()));
+  }
+  std::vector<double> all(count + 1, 0.0), within(count + 1, 0.0);
+  std::vector<int> outliers(count + 1, 0);
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const int l = labels[i];
+    if (l <= 0 || !large[l] || !grid.valid[i]) continue;
+    const double d = std::abs(plane[l].SignedDistance(grid.point_cam[i]));
+    all[l] += d * d;
+    if (d <= limit[l]) {
+      within[l] += d * d;
+    } else {
+      ++outliers[l];
+    }
+  }
+  std::vector<uint8_t> candidate(count + 1, 0);
+  for (size_t l = 1; l <= count; ++l) {
+    if (!large[l]) continue;
+    const int n = sums[l].count;
+    const double planar =
+        noise.PlanarLimit(sigma[l], std::sqrt(n), n, options.significance);
+    const int inliers = n - outliers[l];
+    candidate[l] =
+        outliers[l] > options.candidate_outlier_share * n ||
+        all[l] / n > planar ||
+        (inliers > 0 && within[l] / inliers / kTrimmedVariance > planar);
+  }
+  return candidate;
+}
+
 // One round: each region (of those marked in tried, by label) split once
 // where it has a crease; tried is then 1 for the labels of the parts.
 int SplitRound(const PointGrid& grid,
                const std::vector<const SurfaceScale*>& seeds,
                const NoiseModel& noise, const CreaseSplitOptions& options,
-               std::vector<uint8_t>& tried, Segmentation* segmentation) {
+               std::vector<uint8_t>& tried, std::vector<int>& scratch,
+               Segmentation* segmentation) {
   std::vector<Region>& regions = segmentation->regions;
   std::vector<int>& labels = segmentation->labels;
-  // The pixels of the regions large enough to split.
+  // The pixels of the regions to try.
+  const std::vector<uint8_t> candidate =
+      Candidates(grid, noise, options, tried, *segmentation);
   std::vector<std::vector<int>> pixels(regions.size());
-  std::vector<uint8_t> large(regions.size() + 1, 0);
   for (size_t r = 0; r < regions.size(); ++r) {
-    if (tried[r + 1] && regions[r].pixel_count >= 2 * options.min_part_pixels) {
-      large[r + 1] = 1;
-      pixels[r].reserve(regions[r].pixel_count);
-    }
+    if (candidate[r + 1]) pixels[r].reserve(regions[r].pixel_count);
   }
   for (size_t i = 0; i < labels.size(); ++i) {
     const int l = labels[i];
-    if (l > 0 && large[l] && grid.valid[i]) pixels[l - 1].push_back(i);
+    if (l > 0 && candidate[l] && grid.valid[i]) pixels[l - 1].push_back(i);
   }
-  std::vector<int> scratch(labels.size(), -1);
   std::vector<uint8_t> in_part;
   int splits = 0;
   const size_t count = regions.size();
   for (size_t r = 0; r < count; ++r) {
     PartFit fits[kMaxParts];
-    const int parts = tried[r + 1]
+    const int parts = candidate[r + 1]
                           ? FindSplit(grid, seeds, pixels[r], noise, options,
                                       &scratch, &in_part, fits)
                           : 0;
@@ -725,10 +788,11 @@ int SplitCreasedRegions(const PointGrid& grid,
   if (scales.size() > 1) seeds.push_back(&scales.back());
   std::vector<uint8_t> tried(segmentation->regions.size() + 1, 1);
   tried[0] = 0;
+  std::vector<int> scratch(segmentation->labels.size(), -1);
   int splits = 0;
   for (int round = 0; round < options.rounds; ++round) {
     const int split =
-        SplitRound(grid, seeds, noise, options, tried, segmentation);
+        SplitRound(grid, seeds, noise, options, tried, scratch, segmentation);
     if (split == 0) break;
     splits += split;
   }

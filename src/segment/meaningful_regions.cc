@@ -19,8 +19,9 @@ namespace {
 using segment_internal::MomentSums;
 
 // The standard error, degrees, of the normal of a plane fitted to points
-// with these moments at this noise (along the normal).
-double NormalErrorDeg(const segment_internal::PointMoments& moments,
+// with these moments at this noise (along the normal), each standing for
+// weight points.
+double NormalErrorDeg(const segment_internal::PointMoments& moments, int weight,
                       double noise_sigma) {
   if (moments.count() < 3) return 180.0;
   // The covariance's two largest eigenvalues: the in-plane spread.
@@ -30,8 +31,9 @@ double NormalErrorDeg(const segment_internal::PointMoments& moments,
           .eigenvalues();
   const double narrow = spread(1);
   if (!(narrow > 0.0)) return 180.0;
-  return std::atan(noise_sigma / std::sqrt(moments.count() * narrow)) * 180.0 /
-         M_PI;
+  return std::atan(noise_sigma / std::sqrt(static_cast<double>(weight) *
+                                           moments.count() * narrow)) *
+         180.0 / M_PI;
 }
 
 }  // namespace
@@ -51,11 +53,17 @@ int DropMeaninglessRegions(const PointGrid& grid, const NoiseModel& noise,
   for (size_t k = 0; k < regions.size(); ++k) {
     sums[k].origin = regions[k].centroid_cam;
   }
-  for (size_t i = 0; i < labels.size(); ++i) {
-    const int l = labels[i];
-    if (l <= 0 || !grid.valid[i]) continue;
-    sums[l - 1].Add(grid.point_cam[i]);
-    noise_sums[l - 1].Add(noise, grid.camera, grid.point_cam[i].z());
+  // Every second pixel of every second row: the moments' spread and the
+  // noise are the same, for a quarter of the work (the count is scaled up).
+  const int w = grid.width, h = grid.height;
+  for (int v = 0; v < h; v += 2) {
+    for (int u = 0; u < w; u += 2) {
+      const int i = v * w + u;
+      const int l = labels[i];
+      if (l <= 0 || !grid.valid[i]) continue;
+      sums[l - 1].Add(grid.point_cam[i]);
+      noise_sums[l - 1].Add(grid.point_cam[i].z());
+    }
   }
   std::vector<int> renumber(regions.size() + 1, 0);
   std::vector<Region> kept;
@@ -64,7 +72,7 @@ int DropMeaninglessRegions(const PointGrid& grid, const NoiseModel& noise,
     const double sigma =
         noise.NormalSigma(grid.camera, noise_sums[k], region.centroid_cam,
                           region.plane.normal_cam);
-    if (NormalErrorDeg(sums[k].Moments(), sigma) > max_normal_error_deg) {
+    if (NormalErrorDeg(sums[k].Moments(), 4, sigma) > max_normal_error_deg) {
       continue;
     }
     kept.push_back(region);
