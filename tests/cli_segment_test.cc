@@ -1,6 +1,7 @@
 // rangebrep segment and segcomp from the command line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <regex>
 #include <string>
@@ -41,9 +42,10 @@ TEST(SegmentCli, WritesLabelsMsSegAndDebugPictures) {
   }
   EXPECT_GT(regions_from_10, 15000);
   for (const char* name :
-       {"depth.png", "speckle.png", "jump_edges.png", "roof_edges_raw.png",
-        "roof_edges.png", "normals.png", "hough_lines.png",
-        "regions_seeded.png", "regions_shrunk.png", "regions.png"}) {
+       {"depth.png", "speckle.png", "noise.png", "noise.txt", "jump_edges.png",
+        "roof_edges_raw.png", "roof_edges.png", "normals.png",
+        "hough_lines.png", "regions_seeded.png", "regions_shrunk.png",
+        "regions.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.path() / "debug" / name)) << name;
   }
   // And the labels score as the ground truth says they should.
@@ -126,6 +128,55 @@ TEST(SegcompCli, TableOfTheSharedAbwImages) {
   // region: 173 of 192), mean angle at most 1.5 degrees.
   EXPECT_GE(correct / truth, 0.90) << report;
   EXPECT_LE(angle, 1.5) << report;
+}
+
+// A folder of labelled range images (a depth image, its camera and its
+// labels, no ground-truth geometry; as ../shared/nyu): each scored, and its
+// noise model listed.
+TEST(SegcompCli, LabelledRangeImages) {
+  TempDir dir;
+  for (const char* name : {"box_noisy", "hull12"}) {
+    const std::string prefix = dir / name;
+    ASSERT_EQ(RunCli("synth " + Quote(DataDir() + "/" + name + ".scene.json") +
+                     " -o " + Quote(prefix))
+                  .status,
+              0);
+    std::filesystem::remove(prefix + ".gt.json");
+    std::filesystem::remove(prefix + ".gt.off");
+  }
+  const auto result = RunCli("segcomp " + Quote(dir.path().string()));
+  ASSERT_EQ(result.status, 0) << result.output;
+  for (const char* row :
+       {R"(\| box_noisy\.depth\.png \| 3 \| 3 \|)",
+        R"(\| hull12\.depth\.png \| 6 \| 6 \|)", R"(\| mean \|)",
+        R"(\| box_noisy\.depth\.png \| depth 0\.[34])"}) {
+    EXPECT_TRUE(std::regex_search(result.output, std::regex(row)))
+        << row << "\n"
+        << result.output;
+  }
+  const auto empty = RunCli("segcomp " + Quote(DataDir()));
+  EXPECT_EQ(empty.status, 2);
+  EXPECT_NE(empty.output.find("NAME.labels.png"), std::string::npos)
+      << empty.output;
+}
+
+// The NYU Kinect frames of ../shared (issue 20: 0.55 of the true planes,
+// at most 8 noise regions a frame; held here where they are today).
+TEST(SegcompCli, TableOfTheSharedNyuFrames) {
+  RANGEBREP_REQUIRE_SHARED(nyu, "nyu");
+  const auto result = RunCli("segcomp " + Quote(nyu));
+  ASSERT_EQ(result.status, 0) << result.output;
+  const std::regex mean(
+      R"(\| mean \| ([0-9.]+) \| ([0-9.]+) \| [0-9.]+ \| [0-9.]+ \| [0-9.]+ \| [0-9.]+ \| ([0-9.]+) \|)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(result.output, m, mean)) << result.output;
+  const double truth = std::stod(m[1]), correct = std::stod(m[2]),
+               noise = std::stod(m[3]);
+  EXPECT_GE(correct / truth, 0.48) << result.output;
+  EXPECT_LE(noise, 42.0) << result.output;
+  EXPECT_EQ(std::count(result.output.begin(), result.output.end(), '\n'),
+            2 + 17 + 1 + 3 + 17)
+      << result.output;
 }
 
 }  // namespace

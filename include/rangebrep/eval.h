@@ -102,9 +102,10 @@ MeshStructure MeasureMeshStructure(const PolygonMesh& mesh,
 // ---------------------------------------------------------------------------
 // A scene to score against.
 
-enum class SceneKind { kSynthetic, kAbw };
+enum class SceneKind { kSynthetic, kAbw, kLabelled };
 enum class ResultKind { kMesh, kLabels };
-const char* SceneKindName(SceneKind kind);    // "synthetic", "abw"
+// "synthetic", "abw", "labelled"
+const char* SceneKindName(SceneKind kind);
 const char* ResultKindName(ResultKind kind);  // "mesh", "labels"
 
 struct EvalScene {
@@ -142,7 +143,10 @@ struct EvalOptions {
 
 // SCENE is a synthetic scene prefix (PREFIX.labels.png, .camera.json,
 // .gt.json, .gt.off, and .depth.png if present; a path to one of these files
-// is accepted too) or a SegComp NAME.range with NAME.gt-seg beside it.
+// is accepted too), a SegComp NAME.range with NAME.gt-seg beside it, or a
+// labelled range image (PREFIX.depth.png, its camera and PREFIX.labels.png
+// without a .gt.json, as the NYU frames: true planes fitted to the labelled
+// points, pixels without a depth not scored).
 // InputError on missing, bad or inconsistent files.
 EvalScene LoadEvalScene(const std::string& scene,
                         const EvalOptions& options = {});

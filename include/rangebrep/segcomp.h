@@ -23,6 +23,7 @@ struct SegcompImage {
   // against the robust TLS plane of its .gt-seg region's points.
   double angle_mean_deg = 0.0;
   double segment_ms = 0.0;  // SegmentPointGrid, wall clock
+  std::string noise_model;  // NoiseModel::Describe of the image
 };
 
 struct SegcompSummary {
@@ -32,13 +33,15 @@ struct SegcompSummary {
          noise = 0, angle_mean_deg = 0, segment_ms = 0;
 };
 
-// Every abw.test.*.range in dir with a .gt-seg beside it. InputError if
-// there is none.
+// Every abw.test.*.range in dir with a .gt-seg beside it, and every
+// NAME.depth.png with NAME.labels.png (and no NAME.gt.json) beside it, as
+// the NYU frames of ../shared/nyu. InputError if there is none.
 SegcompSummary RunSegcomp(const std::string& dir,
                           const SegmentationOptions& segmentation = {},
                           const EvalOptions& eval = {});
 
-// Hoover et al.'s table, per image and on average, in Markdown.
+// Hoover et al.'s table, per image and on average, in Markdown, then each
+// image's noise model.
 std::string SegcompTable(const SegcompSummary& summary);
 
 }  // namespace rangebrep

@@ -1,5 +1,5 @@
 // rangebrep segcomp DIR [--report OUT.md]: Hoover et al.'s table for every
-// SegComp ABW image in a folder.
+// SegComp ABW image, or labelled range image (the NYU frames), in a folder.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -19,9 +19,12 @@ void RegisterSegcomp(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
       "segcomp",
-      "Segment every abw.test.*.range of a folder and score it "
-      "against its .gt-seg (Hoover et al. 1996)");
-  sub->add_option("DIR", args->dir, "folder of SegComp ABW images")->required();
+      "Segment every abw.test.*.range of a folder (or NAME.depth.png with "
+      "NAME.labels.png) and score it against its truth (Hoover et al. "
+      "1996)");
+  sub->add_option("DIR", args->dir,
+                  "folder of SegComp ABW images or of labelled range images")
+      ->required();
   sub->add_option("--report", args->report,
                   "also write the table here (Markdown)");
   sub->add_option("--tolerance", args->tolerance, "overlap tolerance")

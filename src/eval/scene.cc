@@ -230,10 +230,52 @@ EvalScene LoadAbw(const std::string& range_path, const EvalOptions& options) {
   return scene;
 }
 
+// A real range image with a labelling of its planes and no geometry
+// (NAME.depth.png, .camera.json, .labels.png; the NYU frames): scored as
+// ABW is, true planes fitted to the labelled points, pixels without a depth
+// not counted.
+EvalScene LoadLabelled(const std::string& prefix, const EvalOptions& options) {
+  EvalScene scene;
+  scene.kind = SceneKind::kLabelled;
+  scene.name = prefix;
+  scene.truth_path = prefix + ".labels.png";
+  scene.depth_path = prefix + ".depth.png";
+  RequireFile(scene.truth_path, "the true labels");
+  RequireFile(scene.depth_path, "the range image");
+  DepthInputOptions depth_options;
+  depth_options.max_pixels = options.max_pixels;
+  const DepthInput input = ReadDepthInput(scene.depth_path, depth_options);
+  scene.camera = input.camera;
+  scene.width = input.image.width;
+  scene.height = input.image.height;
+  SetPoints(input, scene);
+  const LabelImage labels =
+      ReadLabelImage(scene.truth_path, options.max_pixels);
+  CheckSize(scene.truth_path, labels.width, labels.height, scene.camera);
+  scene.truth = labels.labels;
+  const size_t n = scene.truth.size();
+  scene.counted.assign(n, 0);
+  scene.true_depth.assign(n, kNaN);
+  for (size_t i = 0; i < n; ++i) {
+    scene.counted[i] = scene.point_valid[i];
+    if (scene.point_valid[i]) scene.true_depth[i] = scene.points[i].z();
+  }
+  FitTrueNormals(scene);
+  return scene;
+}
+
 }  // namespace
 
 const char* SceneKindName(SceneKind kind) {
-  return kind == SceneKind::kAbw ? "abw" : "synthetic";
+  switch (kind) {
+    case SceneKind::kAbw:
+      return "abw";
+    case SceneKind::kLabelled:
+      return "labelled";
+    case SceneKind::kSynthetic:
+      break;
+  }
+  return "synthetic";
 }
 
 const char* ResultKindName(ResultKind kind) {
@@ -244,7 +286,14 @@ EvalScene LoadEvalScene(const std::string& scene, const EvalOptions& options) {
   options.Check();
   if (scene.empty()) throw InputError("", "the scene name is empty");
   if (EndsWith(scene, ".range")) return LoadAbw(scene, options);
-  return LoadSynthetic(SyntheticPrefix(scene), options);
+  const std::string prefix = SyntheticPrefix(scene);
+  std::error_code ec;
+  if (!std::filesystem::exists(prefix + ".gt.json", ec) &&
+      std::filesystem::exists(prefix + ".labels.png", ec) &&
+      std::filesystem::exists(prefix + ".depth.png", ec)) {
+    return LoadLabelled(prefix, options);
+  }
+  return LoadSynthetic(prefix, options);
 }
 
 }  // namespace rangebrep

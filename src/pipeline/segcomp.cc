@@ -17,19 +17,33 @@ SegcompSummary RunSegcomp(const std::string& dir,
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir, "not a folder");
-  static const std::regex kName(R"(abw\.test\.\d+\.range)");
-  std::vector<std::string> ranges;
+  // ABW images (abw.test.N.range with N.gt-seg) and labelled range images
+  // (NAME.depth.png with NAME.labels.png and no NAME.gt.json).
+  static const std::regex kAbw(R"(abw\.test\.\d+\.range)");
+  static const std::regex kLabelled(R"((.+)\.depth\.png)");
+  std::vector<std::string> inputs;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
-    if (!std::regex_match(name, kName)) continue;
-    fs::path truth = entry.path();
-    truth.replace_extension(".gt-seg");
-    if (fs::exists(truth)) ranges.push_back(entry.path().string());
+    std::smatch m;
+    if (std::regex_match(name, kAbw)) {
+      fs::path truth = entry.path();
+      truth.replace_extension(".gt-seg");
+      if (fs::exists(truth)) inputs.push_back(entry.path().string());
+    } else if (std::regex_match(name, m, kLabelled)) {
+      const fs::path prefix = entry.path().parent_path() / m[1].str();
+      if (fs::exists(prefix.string() + ".labels.png") &&
+          !fs::exists(prefix.string() + ".gt.json")) {
+        inputs.push_back(entry.path().string());
+      }
+    }
   }
-  if (ranges.empty()) {
-    throw InputError(dir, "no abw.test.*.range with a .gt-seg beside it");
+  if (inputs.empty()) {
+    throw InputError(dir,
+                     "no abw.test.*.range with a .gt-seg beside it, nor a "
+                     "NAME.depth.png with NAME.labels.png");
   }
-  std::sort(ranges.begin(), ranges.end());
+  std::sort(inputs.begin(), inputs.end());
+  const std::vector<std::string>& ranges = inputs;
 
   SegcompSummary summary;
   double angle_sum = 0.0;
@@ -49,6 +63,7 @@ SegcompSummary RunSegcomp(const std::string& dir,
         EvaluateLabels(result.segmentation.labels, normals_cam, scene, eval);
     SegcompImage image;
     image.name = fs::path(path).filename().string();
+    image.noise_model = result.noise.Describe();
     image.gt_regions = report.hoover.truth_regions;
     image.correct = report.hoover.correct;
     image.over = report.hoover.over;
@@ -95,6 +110,10 @@ std::string SegcompTable(const SegcompSummary& summary) {
                 summary.over, summary.under, summary.missed, summary.noise,
                 summary.segment_ms);
   out += line;
+  out += "\n| image | noise model (rangebrep info) |\n|---|---|\n";
+  for (const SegcompImage& i : summary.images) {
+    out += "| " + i.name + " | " + i.noise_model + " |\n";
+  }
   return out;
 }
 
