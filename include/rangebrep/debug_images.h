@@ -11,9 +11,11 @@
 
 namespace rangebrep {
 
-// Writes into dir (created if missing): depth.png, jump_edges.png,
-// roof_edges_raw.png, roof_edges.png, normals.png, hough_lines.png,
-// regions_seeded.png, regions_shrunk.png, regions.png.
+// Writes into dir (created if missing): depth.png, speckle.png, noise.png
+// and noise.txt (the image's noise model, NoiseModel::Describe, and each
+// pixel's depth noise), jump_edges.png, roof_edges_raw.png, roof_edges.png,
+// normals.png, hough_lines.png, regions_seeded.png, regions_shrunk.png,
+// regions.png.
 void WriteSegmentationDebug(const std::string& dir, const PointGrid& grid,
                             const SegmentationResult& result);
 

@@ -1,7 +1,9 @@
 // rangebrep segment INPUT --labels OUT.png [--ms-seg OUT.ms-seg]: the planar
 // regions of a range image (thesis 3.2.1-3.2.6).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -82,9 +84,18 @@ void RegisterSegment(CLI::App& app) {
       RemoveWritten(written);
       throw;
     }
-    std::printf("%s: %d regions, %zu jump lines (depth noise %.3g), %.1f ms\n",
-                depth_path.c_str(), regions, result.jump_lines.size(),
-                result.jumps.noise_sigma, result.timings.TotalMs());
+    // The noise model's depth noise over the image's depths.
+    double z_min = std::numeric_limits<double>::infinity(), z_max = 0.0;
+    for (size_t i = 0; i < grid.valid.size(); ++i) {
+      if (!grid.valid[i]) continue;
+      z_min = std::min(z_min, grid.point_cam[i].z());
+      z_max = std::max(z_max, grid.point_cam[i].z());
+    }
+    std::printf(
+        "%s: %d regions, %zu jump lines (depth noise %.3g to %.3g), %.1f ms\n",
+        depth_path.c_str(), regions, result.jump_lines.size(),
+        result.noise.DepthSigma(z_min), result.noise.DepthSigma(z_max),
+        result.timings.TotalMs());
   });
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <vector>
@@ -148,6 +149,32 @@ void WriteSegmentationDebug(const std::string& dir, const PointGrid& grid,
   }
   Write(folder, "depth.png", DepthPicture(grid));
   Write(folder, "speckle.png", Binary(grid, result.speckle));
+  // The noise model: in words, and each pixel's depth noise as grey, the
+  // largest white.
+  {
+    double largest = 0.0;
+    for (size_t i = 0; i < grid.valid.size(); ++i) {
+      if (grid.valid[i]) {
+        largest =
+            std::max(largest, result.noise.DepthSigma(grid.point_cam[i].z()));
+      }
+    }
+    Rgb noise(grid.width, grid.height);
+    for (size_t i = 0; i < grid.valid.size(); ++i) {
+      if (!grid.valid[i] || !(largest > 0)) continue;
+      const auto g = static_cast<uint8_t>(
+          40 + 215 * result.noise.DepthSigma(grid.point_cam[i].z()) / largest);
+      noise.Set(static_cast<int>(i), g, g, g);
+    }
+    Write(folder, "noise.png", noise);
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "noise.png: depth noise per pixel, white = %.4g depth "
+                  "units\n",
+                  largest);
+    WriteFileAtomic((folder / "noise.txt").string(),
+                    "noise model: " + result.noise.Describe() + "\n" + text);
+  }
   Write(folder, "jump_edges.png", Binary(grid, result.jumps.is_jump));
   if (result.scales.empty()) return;
   const SurfaceScale& coarse = result.scales.front();
