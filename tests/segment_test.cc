@@ -455,3 +455,59 @@ TEST(RegionOptions, CheckRefusesNonsense) {
 
 }  // namespace
 }  // namespace rangebrep
+
+namespace rangebrep {
+namespace {
+
+// Three regions on one noisy plane: a large one, a 4 x 4 speck and a strip
+// a pixel wide. The speck's and the strip's normals the noise leaves
+// uncertain (the strip's across it): they are left unlabelled, the large
+// one kept and numbered 1.
+TEST(DropMeaninglessRegions, LeavesFragmentsUnlabelled) {
+  std::mt19937 random(13);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  const PointGrid g = Grid(Ortho(80, 60), [&](int u, int v) {
+    return 100.0 + 0.1 * u + 0.05 * v + noise(random);
+  });
+  Segmentation seg;
+  seg.width = g.width;
+  seg.height = g.height;
+  seg.labels.assign(g.width * g.height, 0);
+  for (int v = 0; v < g.height; ++v) {
+    for (int u = 0; u < g.width; ++u) {
+      int& l = seg.labels[g.Index(u, v)];
+      if (u >= 70 && v < 4 && u < 74) {
+        l = 1;  // the speck
+      } else if (u == 78) {
+        l = 3;  // the strip
+      } else if (u < 60) {
+        l = 2;
+      }
+    }
+  }
+  for (int l = 1; l <= 3; ++l) {
+    Region region;
+    region.label = l;
+    region.plane.normal_cam = Eigen::Vector3d(-0.1, -0.05, 1).normalized();
+    region.centroid_cam = g.point_cam[g.Index(l == 2 ? 30 : 72, 2)];
+    region.plane.d = -region.plane.normal_cam.dot(region.centroid_cam);
+    seg.regions.push_back(region);
+  }
+  NoiseModel model;
+  model.sigma_depth = 0.3;
+  EXPECT_EQ(DropMeaninglessRegions(g, model, 0.0, &seg), 0);
+  EXPECT_EQ(DropMeaninglessRegions(g, model, 1.2, &seg), 2);
+  ASSERT_EQ(seg.regions.size(), 1u);
+  EXPECT_EQ(seg.regions[0].label, 1);
+  int labelled = 0;
+  for (int l : seg.labels) {
+    EXPECT_TRUE(l == 0 || l == 1);
+    labelled += l == 1;
+  }
+  EXPECT_EQ(labelled, 60 * 60);
+  EXPECT_THROW(DropMeaninglessRegions(g, model, -1.0, &seg),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rangebrep
