@@ -221,10 +221,13 @@ constexpr int kSmoothRadius = 2;
 constexpr size_t kSettled = 200;
 constexpr int kMaxRounds = 12;
 constexpr int kMaxLatticeRounds = 6;
+// (And after the pieces are settled, kMaxSettleRounds more.)
+constexpr int kMaxSettleRounds = 2;
 
 bool RefineByDistance(const PointGrid& grid, const std::vector<int>& pixels,
                       const std::vector<int>& listed, int stride, int k,
-                      std::vector<uint8_t>* in_part, PartFit* fits) {
+                      std::vector<uint8_t>* in_part, PartFit* fits,
+                      int max_rounds = 0) {
   auto fitted = [&] {
     FitParts(grid, pixels, listed, *in_part, k, fits);
     for (int part = 0; part < k; ++part) {
@@ -258,7 +261,7 @@ bool RefineByDistance(const PointGrid& grid, const std::vector<int>& pixels,
   auto at = [&](int part, int x, int y) -> double& {
     return table[(static_cast<size_t>(part) * (bh + 1) + y) * (bw + 1) + x];
   };
-  const int max_rounds = stride > 1 ? kMaxLatticeRounds : kMaxRounds;
+  if (max_rounds == 0) max_rounds = stride > 1 ? kMaxLatticeRounds : kMaxRounds;
   for (int iteration = 0; iteration < max_rounds; ++iteration) {
     if (!fitted()) return false;
     for (int part = 0; part < k; ++part) {
@@ -305,7 +308,8 @@ bool RefineByDistance(const PointGrid& grid, const std::vector<int>& pixels,
 // by the farthest normals, on the four fifths of the normals nearest the
 // region's mean (those along its border are mixed with the neighbours' by
 // the window and would seed a part of their own), then refined by distance,
-// each part one piece (its other pieces to the side around them).
+// each part one piece (its other pieces to the side around them), and
+// refined again.
 bool SplitK(const PointGrid& grid, const NormalMap& normals, int reach,
             const std::vector<int>& pixels, const std::vector<int>& listed,
             int stride, int k, std::vector<int>* scratch,
@@ -347,41 +351,60 @@ bool SplitK(const PointGrid& grid, const NormalMap& normals, int reach,
   std::nth_element(by_distance.begin(), by_distance.begin() + keep,
                    by_distance.end());
   by_distance.resize(keep);
-  // Seeds: the normal farthest from the mean, then each the normal farthest
-  // from the seeds so far.
+  // Bisecting k-means: from one cluster, split the widest along its
+  // principal axis and refine all by k-means, until there are k (a few
+  // stray normals sway neither an axis nor a mean, as they would seed a
+  // cluster of their own if the farthest normals did).
   Eigen::Vector3f centre[kMaxParts];
-  centre[0] =
-      normal(std::max_element(by_distance.begin(), by_distance.end())->second);
-  for (int c = 1; c < k; ++c) {
-    float farthest = -1.0f;
-    for (const auto& [d, idx] : by_distance) {
-      float nearest = -2.0f;
-      for (int j = 0; j < c; ++j) {
-        nearest = std::max(nearest, normal(idx).dot(centre[j]));
-      }
-      if (1.0f - nearest > farthest) {
-        farthest = 1.0f - nearest;
-        centre[c] = normal(idx);
-      }
-    }
-  }
-  auto nearest_centre = [&](const Eigen::Vector3f& n) {
+  centre[0] = mean;
+  auto nearest_centre = [&](const Eigen::Vector3f& n, int clusters) {
     uint8_t best = 0;
-    for (int c = 1; c < k; ++c) {
-      if (n.dot(centre[c]) > n.dot(centre[best]))
+    for (int c = 1; c < clusters; ++c) {
+      if (n.dot(centre[c]) > n.dot(centre[best])) {
         best = static_cast<uint8_t>(c);
+      }
     }
     return best;
   };
-  for (int iteration = 0; iteration < 8; ++iteration) {
-    Eigen::Vector3f sum[kMaxParts];
-    for (int c = 0; c < k; ++c) sum[c].setZero();
+  for (int clusters = 1; clusters < k; ++clusters) {
+    // Each cluster's spread about its centre, and the widest one's axis.
+    Eigen::Matrix3d scatter[kMaxParts];
+    double spread[kMaxParts] = {};
+    for (int c = 0; c < clusters; ++c) scatter[c].setZero();
     for (const auto& [d, idx] : by_distance) {
-      sum[nearest_centre(normal(idx))] += normal(idx);
+      const int c = nearest_centre(normal(idx), clusters);
+      const Eigen::Vector3d off = (normal(idx) - centre[c]).cast<double>();
+      scatter[c] += off * off.transpose();
+      spread[c] += off.squaredNorm();
     }
-    for (int c = 0; c < k; ++c) {
-      if (sum[c].squaredNorm() == 0) return false;
-      centre[c] = sum[c].normalized();
+    const int widest =
+        static_cast<int>(std::max_element(spread, spread + clusters) - spread);
+    const Eigen::Vector3f axis =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter[widest])
+            .eigenvectors()
+            .col(2)
+            .cast<float>();
+    Eigen::Vector3f side[2] = {Eigen::Vector3f::Zero(),
+                               Eigen::Vector3f::Zero()};
+    for (const auto& [d, idx] : by_distance) {
+      if (nearest_centre(normal(idx), clusters) != widest) continue;
+      side[(normal(idx) - centre[widest]).dot(axis) > 0] += normal(idx);
+    }
+    if (side[0].squaredNorm() == 0 || side[1].squaredNorm() == 0) {
+      return false;
+    }
+    centre[widest] = side[0].normalized();
+    centre[clusters] = side[1].normalized();
+    for (int iteration = 0; iteration < 4; ++iteration) {
+      Eigen::Vector3f sum[kMaxParts];
+      for (int c = 0; c <= clusters; ++c) sum[c].setZero();
+      for (const auto& [d, idx] : by_distance) {
+        sum[nearest_centre(normal(idx), clusters + 1)] += normal(idx);
+      }
+      for (int c = 0; c <= clusters; ++c) {
+        if (sum[c].squaredNorm() == 0) return false;
+        centre[c] = sum[c].normalized();
+      }
     }
   }
   // The first planes from the pixels whose normals clustered (away from
@@ -391,7 +414,7 @@ bool SplitK(const PointGrid& grid, const NormalMap& normals, int reach,
   core.reserve(by_distance.size());
   for (const auto& [d, idx] : by_distance) {
     core.push_back(idx);
-    (*in_part)[idx] = nearest_centre(normal(idx));
+    (*in_part)[idx] = nearest_centre(normal(idx), k);
   }
   FitParts(grid, pixels, core, *in_part, k, fits);
   for (int c = 0; c < k; ++c) {
@@ -405,11 +428,8 @@ bool SplitK(const PointGrid& grid, const NormalMap& normals, int reach,
   // Noise alone splits by distance into interleaved specks; creases into
   // pieces.
   KeepLargestPieces(grid, pixels, listed, stride, k, fits, in_part, scratch);
-  FitParts(grid, pixels, listed, *in_part, k, fits);
-  for (int c = 0; c < k; ++c) {
-    if (!fits[c].ok) return false;
-  }
-  return true;
+  return RefineByDistance(grid, pixels, listed, stride, k, in_part, fits,
+                          kMaxSettleRounds);
 }
 
 // The first look at a region takes a lattice of about kLatticePoints of
@@ -514,13 +534,13 @@ int FindSplit(const PointGrid& grid,
            (base.rss - rss) / (sigma * sigma) * listed_stride * listed_stride >=
                options.min_gain * (k - 1);
   };
-  // How far the points within three noise limits spread beyond what the
-  // noise allows, summed (what the planes must remove to explain them).
+  // How far the points spread beyond what the noise allows, summed (what
+  // the planes must remove to explain them).
   auto excess = [&](const PartFit& fit, int listed_stride) {
     const double limit = noise.PlanarLimit(
         fit.noise_sigma, std::sqrt(fit.count * listed_stride * listed_stride),
         fit.count, options.significance);
-    return std::max(0.0, fit.trimmed_ms - limit) * fit.count;
+    return std::max(0.0, fit.rss - limit * fit.count);
   };
   ScoreParts(grid, noise, pixels, lattice, *in_part, 1, stride, &one_lattice);
   const double excess_one = excess(one_lattice, stride);
