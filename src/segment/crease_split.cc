@@ -641,12 +641,13 @@ namespace {
 // plane leaves the points within three noise limits of it spread more than
 // the noise does, or all of them (a shallow crease), or leaves many beyond
 // (a steep one); a few beyond are mixed pixels and outliers, which no split
-// explains. Two passes over the labels, so that only the candidates' pixels
-// are listed.
+// explains. One pass over the labels lists the pixels of the regions large
+// enough; the candidates keep theirs in pixels (by label - 1).
 std::vector<uint8_t> Candidates(const PointGrid& grid, const NoiseModel& noise,
                                 const CreaseSplitOptions& options,
                                 const std::vector<uint8_t>& tried,
-                                const Segmentation& segmentation) {
+                                const Segmentation& segmentation,
+                                std::vector<std::vector<int>>* pixels) {
   const std::vector<Region>& regions = segmentation.regions;
   const std::vector<int>& labels = segmentation.labels;
   const size_t count = regions.size();
@@ -657,13 +658,17 @@ std::vector<uint8_t> Candidates(const PointGrid& grid, const NoiseModel& noise,
   }
   std::vector<MomentSums> sums(count + 1);
   std::vector<NoiseSums> noise_sums(count + 1);
-  for (size_t r = 0; r < count; ++r)
+  pixels->assign(count, {});
+  for (size_t r = 0; r < count; ++r) {
     sums[r + 1].origin = regions[r].centroid_cam;
+    if (large[r + 1]) (*pixels)[r].reserve(regions[r].pixel_count);
+  }
   for (size_t i = 0; i < labels.size(); ++i) {
     const int l = labels[i];
     if (l <= 0 || !large[l] || !grid.valid[i]) continue;
     sums[l].Add(grid.point_cam[i]);
     noise_sums[l].Add(grid.point_cam[i].z());
+    (*pixels)[l - 1].push_back(static_cast<int>(i));
   }
   std::vector<Plane> plane(count + 1);
   std::vector<double> limit(count + 1, 0.0), sigma(count + 1, 0.0);
@@ -679,30 +684,31 @@ std::vector<uint8_t> Candidates(const PointGrid& grid, const NoiseModel& noise,
                                  plane[l].normal_cam);
     limit[l] = 3.0 * sigma[l] * noise.Planarity(std::sqrt(moments.count()));
   }
-  std::vector<double> all(count + 1, 0.0), within(count + 1, 0.0);
-  std::vector<int> outliers(count + 1, 0);
-  for (size_t i = 0; i < labels.size(); ++i) {
-    const int l = labels[i];
-    if (l <= 0 || !large[l] || !grid.valid[i]) continue;
-    const double d = std::abs(plane[l].SignedDistance(grid.point_cam[i]));
-    all[l] += d * d;
-    if (d <= limit[l]) {
-      within[l] += d * d;
-    } else {
-      ++outliers[l];
-    }
-  }
   std::vector<uint8_t> candidate(count + 1, 0);
   for (size_t l = 1; l <= count; ++l) {
-    if (!large[l]) continue;
+    if (!large[l]) {
+      std::vector<int>().swap((*pixels)[l - 1]);
+      continue;
+    }
+    double all = 0.0, within = 0.0;
+    int outliers = 0;
+    for (int i : (*pixels)[l - 1]) {
+      const double d = std::abs(plane[l].SignedDistance(grid.point_cam[i]));
+      all += d * d;
+      if (d <= limit[l]) {
+        within += d * d;
+      } else {
+        ++outliers;
+      }
+    }
     const int n = sums[l].count;
     const double planar =
         noise.PlanarLimit(sigma[l], std::sqrt(n), n, options.significance);
-    const int inliers = n - outliers[l];
+    const int inliers = n - outliers;
     candidate[l] =
-        outliers[l] > options.candidate_outlier_share * n ||
-        all[l] / n > planar ||
-        (inliers > 0 && within[l] / inliers / kTrimmedVariance > planar);
+        outliers > options.candidate_outlier_share * n || all / n > planar ||
+        (inliers > 0 && within / inliers / kTrimmedVariance > planar);
+    if (!candidate[l]) std::vector<int>().swap((*pixels)[l - 1]);
   }
   return candidate;
 }
@@ -716,17 +722,10 @@ int SplitRound(const PointGrid& grid,
                Segmentation* segmentation) {
   std::vector<Region>& regions = segmentation->regions;
   std::vector<int>& labels = segmentation->labels;
-  // The pixels of the regions to try.
+  // The regions to try, and their pixels.
+  std::vector<std::vector<int>> pixels;
   const std::vector<uint8_t> candidate =
-      Candidates(grid, noise, options, tried, *segmentation);
-  std::vector<std::vector<int>> pixels(regions.size());
-  for (size_t r = 0; r < regions.size(); ++r) {
-    if (candidate[r + 1]) pixels[r].reserve(regions[r].pixel_count);
-  }
-  for (size_t i = 0; i < labels.size(); ++i) {
-    const int l = labels[i];
-    if (l > 0 && candidate[l] && grid.valid[i]) pixels[l - 1].push_back(i);
-  }
+      Candidates(grid, noise, options, tried, *segmentation, &pixels);
   std::vector<uint8_t> in_part;
   int splits = 0;
   const size_t count = regions.size();
