@@ -127,12 +127,14 @@ void RefitRegionPlanes(const PointGrid& grid, double sigmas, double noise_sigma,
 
 // Regions split along creases too shallow for the roof edges (a few
 // degrees under noise), by model selection at the noise: a region that one
-// plane does not explain within the noise (NoiseModel::WithinNoise at
-// significance) is split into the fewest planes, 2 to max_parts, that each
-// explain their part, leave at least min_gain noise variances less residual
-// a plane added, and meet their nearest other at min_angle_deg or more.
-// The parts come from spherical k-means of the region's normals, refined by
-// distance to their planes, each a single 4-connected piece of at least
+// plane does not explain within the noise (NoiseModel::PlanarLimit at
+// significance, on all its points or on those within three noise limits)
+// is split into the fewest planes, 2 to max_parts, that each explain their
+// part, leave at least min_gain noise variances less residual a plane
+// added, and meet each other at min_angle_deg or more (or at the bends the
+// image's planarity hides at the region's extent, if larger). The parts
+// come from bisecting k-means of the region's normals, refined by distance
+// to their planes, each a single 4-connected piece of at least
 // min_part_pixels. Parts are tried again for up to rounds rounds.
 struct CreaseSplitOptions {
   bool enabled = true;
@@ -146,12 +148,6 @@ struct CreaseSplitOptions {
   double candidate_outlier_share = 0.06;
   double min_gain = 25.0;
   double min_angle_deg = 1.0;
-  // On rough data (outliers no plane explains) two planes stand also when
-  // they leave at most 1 - rough_rss_drop of one plane's squared residual
-  // and meet at rough_angle_deg or more (an ABW face of one warped plane
-  // splits to 0.75 of its residual, true creases to 0.3 or less).
-  double rough_rss_drop = 1.0;
-  double rough_angle_deg = 2.0;
   int max_parts = 4;
   int rounds = 2;
   void Check() const;  // throws std::invalid_argument

@@ -502,11 +502,9 @@ int FindSplit(const PointGrid& grid,
                 (extent_px * grid.camera.Footprint(one.centroid.z()))) *
       180.0 / M_PI;
   const double min_angle_deg = std::max(options.min_angle_deg, bend_deg);
-  // The k planes each explain their part, or (two planes on rough data,
-  // whose outliers no plane explains) leave clearly less residual than one
-  // at a clear angle; and they leave significantly less than base, the one
-  // plane on the same pixels (listed_stride apart), each at an angle to the
-  // nearest other.
+  // The k planes each explain their part and leave significantly less
+  // residual than base, the one plane on the same pixels (listed_stride
+  // apart), each at an angle to the nearest other.
   auto passes = [&](int k, const PartFit& base, int listed_stride) {
     double rss = 0.0, nearest_deg = 180.0;
     bool all_explained = true;
@@ -524,13 +522,10 @@ int FindSplit(const PointGrid& grid,
       }
       rss += fit.rss;
     }
-    const bool rough_split = options.rough_rss_drop < 1.0 && k == 2 &&
-                             rss <= (1.0 - options.rough_rss_drop) * base.rss &&
-                             nearest_deg >= options.rough_angle_deg;
     // What one plane leaves over the k planes, in its noise variances. (On
     // a lattice the sums stand for listed_stride^2 times as many pixels: the
     // lattice screens, the full test decides.)
-    return (all_explained || rough_split) && nearest_deg >= min_angle_deg &&
+    return all_explained && nearest_deg >= min_angle_deg &&
            (base.rss - rss) / (sigma * sigma) * listed_stride * listed_stride >=
                options.min_gain * (k - 1);
   };
@@ -620,12 +615,6 @@ void CreaseSplitOptions::Check() const {
   if (!(significance >= 0) || !(min_gain >= 0)) {
     throw std::invalid_argument(
         "crease split: significance and min_gain must be >= 0");
-  }
-  if (!(rough_rss_drop >= 0 && rough_rss_drop <= 1) ||
-      !(rough_angle_deg >= 0 && rough_angle_deg < 90)) {
-    throw std::invalid_argument(
-        "crease split: rough_rss_drop not in [0, 1] or rough_angle_deg not "
-        "in [0, 90)");
   }
   if (max_parts < 2 || max_parts > kMaxParts) {
     throw std::invalid_argument("crease split: max_parts must be 2 to 4");
