@@ -509,5 +509,46 @@ TEST(DropMeaninglessRegions, LeavesFragmentsUnlabelled) {
                std::invalid_argument);
 }
 
+// Two 24 x 24 patches at the same noise, one planar and one a bump a few
+// noise sigmas high (clutter, a curved object): the white-noise error of
+// their normals is the same, but the bump's own scatter about its plane
+// leaves its normal uncertain, so it goes and the planar patch stays.
+TEST(DropMeaninglessRegions, DropsWhatNoPlaneExplains) {
+  std::mt19937 random(5);
+  std::normal_distribution<double> noise(0.0, 0.25);
+  const PointGrid g = Grid(Ortho(60, 30), [&](int u, int v) {
+    double z = 100.0 + noise(random);
+    if (u >= 30) {
+      const double x = (u - 42) / 12.0, y = (v - 15) / 12.0;
+      z += 30.0 * std::cos(1.5 * x) * std::cos(1.5 * y);
+    }
+    return z;
+  });
+  Segmentation seg;
+  seg.width = g.width;
+  seg.height = g.height;
+  seg.labels.assign(g.width * g.height, 0);
+  for (int v = 3; v < 27; ++v) {
+    for (int u = 3; u < 27; ++u) seg.labels[g.Index(u, v)] = 1;
+    for (int u = 30; u < 54; ++u) seg.labels[g.Index(u, v)] = 2;
+  }
+  for (int l = 1; l <= 2; ++l) {
+    // Each its best plane (z = its mean depth, by symmetry).
+    Region region;
+    region.label = l;
+    for (size_t i = 0; i < seg.labels.size(); ++i) {
+      if (seg.labels[i] == l) region.centroid_cam += g.point_cam[i] / 576.0;
+    }
+    region.plane.d = -region.plane.normal_cam.dot(region.centroid_cam);
+    seg.regions.push_back(region);
+  }
+  NoiseModel model;
+  model.sigma_depth = 0.25;
+  EXPECT_EQ(DropMeaninglessRegions(g, model, 1.2, &seg), 1);
+  ASSERT_EQ(seg.regions.size(), 1u);
+  EXPECT_EQ(seg.labels[g.Index(10, 10)], 1);
+  EXPECT_EQ(seg.labels[g.Index(42, 15)], 0);
+}
+
 }  // namespace
 }  // namespace rangebrep

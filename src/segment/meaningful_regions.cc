@@ -4,8 +4,12 @@
 // l1 >= l2 tilts by about noise / sqrt(N l2) radians from chance alone, so a
 // region whose normal the noise leaves that uncertain is a fragment (a
 // scanner's column artefact, the rim of a shadow, a speck of clutter), not
-// a face the B-rep should carry.
+// a face the B-rep should carry. "Noise" is the larger of the model's and
+// the region's own robust scatter about its plane (the regression's
+// standard error): a curved or cluttered patch that no plane fits has a
+// plane no better known than its scatter says, however large it is.
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -17,6 +21,8 @@ namespace rangebrep {
 namespace {
 
 using segment_internal::MomentSums;
+
+constexpr double kSignificance = 2.5;
 
 // The standard error, degrees, of the normal of a plane fitted to points
 // with these moments at this noise (along the normal), each standing for
@@ -36,6 +42,15 @@ double NormalErrorDeg(const segment_internal::PointMoments& moments, int weight,
          180.0 / M_PI;
 }
 
+// The standard deviation of distances from a plane, from their median
+// (absolute values; outliers at a region's rim sway it little).
+double RobustScatter(std::vector<float>& distances) {
+  if (distances.empty()) return 0.0;
+  auto quartile = distances.begin() + distances.size() / 4;
+  std::nth_element(distances.begin(), quartile, distances.end());
+  return *quartile / 0.3186;
+}
+
 }  // namespace
 
 int DropMeaninglessRegions(const PointGrid& grid, const NoiseModel& noise,
@@ -50,6 +65,7 @@ int DropMeaninglessRegions(const PointGrid& grid, const NoiseModel& noise,
   std::vector<int>& labels = segmentation->labels;
   std::vector<MomentSums> sums(regions.size());
   std::vector<NoiseSums> noise_sums(regions.size());
+  std::vector<std::vector<float>> distances(regions.size());
   for (size_t k = 0; k < regions.size(); ++k) {
     sums[k].origin = regions[k].centroid_cam;
   }
@@ -63,15 +79,26 @@ int DropMeaninglessRegions(const PointGrid& grid, const NoiseModel& noise,
       if (l <= 0 || !grid.valid[i]) continue;
       sums[l - 1].Add(grid.point_cam[i]);
       noise_sums[l - 1].Add(grid.point_cam[i].z());
+      distances[l - 1].push_back(static_cast<float>(
+          std::abs(regions[l - 1].plane.SignedDistance(grid.point_cam[i]))));
     }
   }
   std::vector<int> renumber(regions.size() + 1, 0);
   std::vector<Region> kept;
   for (size_t k = 0; k < regions.size(); ++k) {
     const Region& region = regions[k];
-    const double sigma =
+    // The region's own scatter where the noise model cannot explain it
+    // (what the crease split tests: PlanarLimit at 2.5 sigmas).
+    const double model_sigma =
         noise.NormalSigma(grid.camera, noise_sums[k], region.centroid_cam,
                           region.plane.normal_cam);
+    const double scatter = RobustScatter(distances[k]);
+    const int count = 4 * static_cast<int>(distances[k].size());
+    const double sigma =
+        scatter * scatter > noise.PlanarLimit(model_sigma, std::sqrt(count),
+                                              count, kSignificance)
+            ? scatter
+            : model_sigma;
     if (NormalErrorDeg(sums[k].Moments(), 4, sigma) > max_normal_error_deg) {
       continue;
     }
