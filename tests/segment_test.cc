@@ -369,6 +369,41 @@ TEST(SplitCreasedRegions, StrayNormalsDoNotSeedAPart) {
             0.5);
 }
 
+// Two faces 20 degrees apart in one region, with a patch of scanner
+// garbage (depths 3 units off at random, 6 % of the pixels) on one of them:
+// no plane explains the patch, so it is no hidden face and does not stop
+// the split into the two faces.
+TEST(SplitCreasedRegions, OutliersNoPlaneExplainsDoNotBlockASplit) {
+  const double slope_a = 0.2;
+  const double slope_b = std::tan(std::atan(slope_a) + 20.0 * M_PI / 180.0);
+  std::mt19937 random(3);
+  std::normal_distribution<double> noise(0.0, 0.15);
+  std::uniform_real_distribution<double> garbage(-3.0, 3.0);
+  const PointGrid g = Grid(Ortho(80, 60), [&](int u, int v) {
+    const double z = u >= 40 ? 100.0 + 40 * slope_a + (u - 40) * slope_b
+                             : 100.0 + u * slope_a;
+    const bool patch = u >= 50 && u < 67 && v >= 20 && v < 37;
+    return z + (patch ? garbage(random) : noise(random));
+  });
+  NormalOptions normal_options;
+  normal_options.window = 7;
+  SurfaceScale scale;
+  scale.window = normal_options.window;
+  scale.normals = EstimateNormals(g, DetectJumpEdges(g), normal_options);
+  Segmentation seg = OneRegion(g, Eigen::Vector3d(-0.3, 0, 1));
+  ASSERT_EQ(SplitCreasedRegions(g, {scale}, EstimateNoiseModel(g),
+                                CreaseSplitOptions(), &seg),
+            1);
+  ASSERT_EQ(seg.regions.size(), 2u);
+  EXPECT_LT(OffTheirSide(seg, g, 40), g.height * 2 + 17 * 17);
+  EXPECT_LT(AngleDeg(seg.regions[0].plane.normal_cam,
+                     Eigen::Vector3d(slope_a, 0, -1).normalized()),
+            0.5);
+  EXPECT_LT(AngleDeg(seg.regions[1].plane.normal_cam,
+                     Eigen::Vector3d(slope_b, 0, -1).normalized()),
+            1.0);
+}
+
 // Two faces a few degrees apart, their border a straight line: the smaller
 // region's plane, moved so that the planes meet 3 pixels off the border, is
 // turned back onto the plane its points lie on, through the larger's line

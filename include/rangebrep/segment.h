@@ -142,6 +142,8 @@ struct CreaseSplitOptions {
   double significance = 2.5;
   // A plane explains its points when at most this share of them lie beyond
   // three noise limits (mixed pixels at jumps) and the rest within one.
+  // When no number of planes passes so, the share is not counted (what
+  // lies beyond is the data's own, not a face a further plane finds).
   double max_outlier_share = 0.02;
   // A region is tried when one plane leaves its points within three noise
   // limits spread more than the noise does, or more than this share beyond.

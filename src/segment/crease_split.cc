@@ -457,8 +457,14 @@ int FindSplit(const PointGrid& grid,
   // than the noise puts them; stride: the listed pixels' spacing (the
   // extent counts every pixel they stand for, the chi-square slack only the
   // listed ones).
+  // Outliers count against a split while a further plane might still
+  // explain them (a small face within a part); once no number of planes
+  // does, those the parts leave are the data's own (a patch of scanner
+  // noise by a crease), and the fewest planes that explain the rest win.
+  bool outliers_count = true;
   auto explained = [&](const PartFit& fit, int stride) {
-    return fit.outlier_share <= options.max_outlier_share &&
+    return (!outliers_count ||
+            fit.outlier_share <= options.max_outlier_share) &&
            fit.trimmed_ms <=
                noise.PlanarLimit(fit.noise_sigma,
                                  std::sqrt(fit.count * stride * stride),
@@ -595,6 +601,10 @@ int FindSplit(const PointGrid& grid,
                           best_removed < kMinExcessRemoved)) {
       return 0;
     }
+  }
+  outliers_count = false;
+  for (int k = 2; k <= options.max_parts; ++k) {
+    if (split_lattice(k) && split_all(k)) return k;
   }
   return 0;
 }
