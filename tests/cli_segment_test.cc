@@ -160,8 +160,9 @@ TEST(SegcompCli, LabelledRangeImages) {
       << empty.output;
 }
 
-// The NYU Kinect frames of ../shared (issue 20: 0.55 of the true planes,
-// at most 8 noise regions a frame; held here where they are today).
+// The NYU Kinect frames of ../shared (the targets: 0.55 of the true planes,
+// at most 8 noise regions a frame; held here where they are today, 0.528
+// and 31.9).
 TEST(SegcompCli, TableOfTheSharedNyuFrames) {
   RANGEBREP_REQUIRE_SHARED(nyu, "nyu");
   const auto result = RunCli("segcomp " + Quote(nyu));
@@ -172,8 +173,8 @@ TEST(SegcompCli, TableOfTheSharedNyuFrames) {
   ASSERT_TRUE(std::regex_search(result.output, m, mean)) << result.output;
   const double truth = std::stod(m[1]), correct = std::stod(m[2]),
                noise = std::stod(m[3]);
-  EXPECT_GE(correct / truth, 0.48) << result.output;
-  EXPECT_LE(noise, 42.0) << result.output;
+  EXPECT_GE(correct / truth, 0.52) << result.output;
+  EXPECT_LE(noise, 34.0) << result.output;
   EXPECT_EQ(std::count(result.output.begin(), result.output.end(), '\n'),
             2 + 17 + 1 + 3 + 17)
       << result.output;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "grid_fixture.h"
@@ -64,6 +65,32 @@ TEST(NoiseModel, NoiseGrowingWithDepthIsFound) {
   for (double z : {800.0, 1000.0, 1400.0}) {
     EXPECT_NEAR(model.DepthSigma(z), k * z * z, 0.12 * k * z * z) << z;
   }
+}
+
+// A Kinect's depth comes in disparity steps, z_k = 351.3 m / (1092.5 - k):
+// stored in millimetres, the histogram is a comb whose teeth part as Z^2 /
+// 351.3 m. The model's step grows so, and its noise is the step's own
+// where that is more than the sensor's. A noise-free plane, a comb of its
+// own pixels' depths, has no growing step.
+TEST(NoiseModel, AKinectsGrowingDepthStepIsFound) {
+  std::mt19937 random(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  Camera camera = PinholeCamera(320, 240, 260.0);
+  camera.depth_scale = 1.0;
+  const PointGrid grid = Grid(camera, [&](int, int v) {
+    const double y_ray = (v - camera.cy) / camera.fy;
+    const double z = 2000.0 / (1.0 + 0.9 * y_ray) + noise(random);
+    const double k = std::round(1092.5 - 351300.0 / z);
+    return std::round(351300.0 / (1092.5 - k));
+  });
+  const NoiseModel model = EstimateNoiseModel(grid);
+  EXPECT_DOUBLE_EQ(model.quantisation, 1.0);
+  EXPECT_NEAR(model.quantisation_z2, 1.0 / 351300.0, 0.15 / 351300.0);
+  EXPECT_NEAR(model.Step(3000.0), 25.6, 4.0);
+  EXPECT_NEAR(model.DepthSigma(3000.0), 25.6 / std::sqrt(12.0), 1.5);
+  EXPECT_NE(model.Describe().find("step 1, growing"), std::string::npos)
+      << model.Describe();
+  EXPECT_EQ(EstimateNoiseModel(OrthoPlane(1e-6, 0.01)).quantisation_z2, 0.0);
 }
 
 // Noise smoothed over a few pixels is correlated: planes of larger windows

@@ -4,14 +4,19 @@
 // planar the image's surfaces are at larger scales than a few pixels.
 //
 // Depth noise along the ray, per pixel:
-//   sigma_z^2 = max(sigma_depth^2 + (sigma_z2 Z^2)^2, quantisation^2 / 12)
-//               + (sigma_lateral g)^2
+//   sigma_z^2 = max(sigma_depth^2 + (sigma_z2 Z^2)^2, q(Z)^2 / 12)
+//               + (sigma_lateral g)^2,   q(Z) = max(quantisation,
+//                                                   quantisation_z2 Z^2)
 // with g the surface's depth change per pixel. sigma_depth is a scanner's
 // constant noise (a laser or ABW's structured light); sigma_z2 the growth of
 // a triangulation sensor's (a Kinect's) noise with depth; sigma_lateral, in
 // pixels, the error of where a pixel samples the surface, which shows as
 // depth noise in proportion to the slope (ABW's slanted faces are 1.7 times
-// noisier in depth than its frontal ones). Measured on 5 x 5 tiles: each
+// noisier in depth than its frontal ones); q(Z) the depth step, which
+// grows as Z^2 where a triangulation sensor's disparity steps were stored
+// in finer depth units (a Kinect's steps are Z^2 / 351 m: 5 mm at 1.3 m,
+// 70 mm at 5 m), read from the comb of the image's depth histogram.
+// Measured on 5 x 5 tiles: each
 // tile's plane fit (Z, or 1/Z for a pinhole camera, linear in the pixel)
 // leaves residuals of the noise alone; tiles are binned by depth and slope,
 // the median of each bin taken (tiles across edges are a minority), and the
@@ -40,6 +45,7 @@ struct NoiseModel {
   double sigma_z2 = 0.0;       // per depth unit: sigma = sigma_z2 Z^2
   double sigma_lateral = 0.0;  // pixels
   double quantisation = 0.0;   // the depth step (0: none)
+  double quantisation_z2 = 0.0;  // per depth unit: the step's growth, q Z^2
   double planarity8 = 1.0;     // rms over the model's noise, 8 px windows
   double planarity16 = 1.0;    // ... 16 px windows
   int tiles = 0;               // 5 x 5 tiles the model was fitted to
@@ -59,6 +65,8 @@ struct NoiseModel {
                      const Eigen::Vector3d& normal_cam) const;
   // DepthSigma(z)^2.
   double DepthVariance(double z) const;
+  // The depth step at depth z: max(quantisation, quantisation_z2 z^2).
+  double Step(double z) const;
   // How much above the noise a planar surface's rms may be over extent_px
   // pixels (>= 1): planarity8 up to 8 px, planarity16 at 16 px, then
   // growing as it does from 8 to 16 (at most as the square root of the

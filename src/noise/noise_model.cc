@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -170,12 +171,76 @@ double Planarity(const PointGrid& grid, const NoiseModel& model,
   return *quartile / white;
 }
 
+// The growth of the depth step with depth, q in step = q Z^2 (0: none
+// beyond the image's own step): where a sensor measured coarser than the
+// image stores, the histogram of depth levels is a comb, most pixels on
+// levels that hold at least twice as many as each neighbour (and 20
+// pixels or more on average). Over six
+// depth ranges of equal pixel counts, a comb's period in levels is the
+// range's span over its peaks; q is the median of the ranges' step / Z^2
+// where the comb is coarser than 1.5 levels, in two ranges at least.
+double QuantisationGrowth(const PointGrid& grid) {
+  const double step = grid.depth_step;
+  if (!(step > 0.0)) return 0.0;
+  double z_min = std::numeric_limits<double>::infinity(), z_max = -z_min;
+  int valid = 0;
+  for (size_t i = 0; i < grid.valid.size(); ++i) {
+    if (!grid.valid[i]) continue;
+    const double z = grid.point_cam[i].z();
+    z_min = std::min(z_min, z);
+    z_max = std::max(z_max, z);
+    ++valid;
+  }
+  constexpr double kMaxLevels = 1 << 20;
+  if (valid < 1000 || !((z_max - z_min) / step < kMaxLevels)) return 0.0;
+  const int levels = static_cast<int>(std::lround((z_max - z_min) / step)) + 1;
+  std::vector<int> count(levels + 2, 0);  // framed by an empty level
+  for (size_t i = 0; i < grid.valid.size(); ++i) {
+    if (!grid.valid[i]) continue;
+    ++count[1 + std::lround((grid.point_cam[i].z() - z_min) / step)];
+  }
+  constexpr int kRanges = 6;
+  std::vector<double> growth;
+  int level = 1;
+  for (int r = 0; r < kRanges && level <= levels; ++r) {
+    long long in_range = 0, on_peaks = 0;
+    int first = -1, last = -1, peaks = 0;
+    const long long range_pixels = valid / kRanges;
+    double z_sum = 0.0;
+    for (; level <= levels && in_range < range_pixels; ++level) {
+      const int c = count[level];
+      if (c == 0) continue;
+      if (first < 0) first = level;
+      last = level;
+      in_range += c;
+      z_sum += static_cast<double>(c) * (z_min + (level - 1) * step);
+      if (c >= 2 * std::max(count[level - 1], count[level + 1])) {
+        ++peaks;
+        on_peaks += c;
+      }
+    }
+    // (Peaks of a few pixels each are a sparse tail's, not a comb's.)
+    if (peaks < 3 || 2 * on_peaks < in_range || on_peaks < 20LL * peaks) {
+      continue;
+    }
+    const double period = static_cast<double>(last - first + 1) / peaks;
+    const double z = z_sum / static_cast<double>(in_range);
+    if (period > 1.5 && z > 0.0) growth.push_back(period * step / (z * z));
+  }
+  if (growth.size() < 2) return 0.0;
+  return Median(growth);
+}
+
 }  // namespace
+
+double NoiseModel::Step(double z) const {
+  return std::max(quantisation, quantisation_z2 * z * z);
+}
 
 double NoiseModel::DepthVariance(double z) const {
   const double z2 = sigma_z2 * z * z;
-  return std::max(sigma_depth * sigma_depth + z2 * z2,
-                  quantisation * quantisation / 12.0);
+  const double step = Step(z);
+  return std::max(sigma_depth * sigma_depth + z2 * z2, step * step / 12.0);
 }
 
 double NoiseModel::DepthSigma(double z) const {
@@ -203,9 +268,12 @@ double NoiseModel::NormalSigma(const Camera& camera, const NoiseSums& sums,
                                   : Eigen::Vector3d::UnitZ();
   const double c = std::min(1.0, std::abs(normal_cam.dot(ray)));
   const double n = sums.count;
+  const double step2 =
+      std::max(quantisation * quantisation,
+               quantisation_z2 * quantisation_z2 * sums.z4 / n);
   const double depth_variance =
       std::max(sigma_depth * sigma_depth + sigma_z2 * sigma_z2 * sums.z4 / n,
-               quantisation * quantisation / 12.0);
+               step2 / 12.0);
   // Footprint(z)^2: z^2 / (fx fy) for a pinhole, constant otherwise.
   const double footprint2 = camera.IsPinhole()
                                 ? sums.z2 / n / (camera.fx * camera.fy)
@@ -232,10 +300,17 @@ double NoiseModel::PlanarLimit(double normal_sigma, double extent_px, int count,
 
 std::string NoiseModel::Describe() const {
   char text[256];
+  char step[64];
+  if (quantisation_z2 > 0.0) {
+    std::snprintf(step, sizeof step, "step %.3g, growing %.3g Z^2",
+                  quantisation, quantisation_z2);
+  } else {
+    std::snprintf(step, sizeof step, "step %.3g", quantisation);
+  }
   std::snprintf(text, sizeof text,
-                "depth %.3g, growing %.3g Z^2, lateral %.3g px, step %.3g; "
+                "depth %.3g, growing %.3g Z^2, lateral %.3g px, %s; "
                 "planarity %.2f (8 px), %.2f (16 px); %d tiles",
-                sigma_depth, sigma_z2, sigma_lateral, quantisation, planarity8,
+                sigma_depth, sigma_z2, sigma_lateral, step, planarity8,
                 planarity16, tiles);
   return text;
 }
@@ -306,6 +381,19 @@ NoiseModel EstimateNoiseModel(const PointGrid& grid,
     if (bin.variance > 0) bins.push_back(bin);
   }
   if (bins.empty()) return model;
+  // A comb from a sensor's steps shows in the tiles too: those that slope
+  // across a step or more have about the step's own variance, step^2 / 12.
+  // (A noise-free image of smooth planes is a comb of its pixels' own
+  // depths; its tiles show none of that variance.)
+  const double growth = QuantisationGrowth(grid);
+  for (const Bin& b : bins) {
+    const double step = std::max(model.quantisation, growth * b.z * b.z);
+    if (step > 1.5 * model.quantisation &&
+        kTile * kTile * b.slope2 >= step * step &&
+        b.variance >= 0.25 * step * step / 12.0) {
+      model.quantisation_z2 = growth;
+    }
+  }
   const std::array<double, 3> terms = FitTerms(bins);
   model.sigma_depth = std::sqrt(terms[0]);
   model.sigma_z2 = std::sqrt(terms[1]);
