@@ -3,11 +3,14 @@
 // pixels or more be detected correctly (Hoover et al., tolerance 0.8).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <string>
 
+#include "grid_fixture.h"
 #include "rangebrep/eval.h"
 #include "rangebrep/io.h"
 #include "rangebrep/point_grid.h"
@@ -141,6 +144,34 @@ TEST(SegmentationScenes, SharedScenes) {
     ++count;
   }
   EXPECT_GE(count, 12);
+}
+
+// A Kinect's noise grows as Z^2: a wall at 6 m (51 mm of noise) above a
+// table at 1 m (1.4 mm), most of the image. The wall's regions grow with
+// the noise at their own depth, not the image's (the table's), so the wall
+// is one region to its last pixels.
+TEST(SegmentationScenes, AFarWallIsOneRegionAtItsOwnNoise) {
+  std::mt19937 random(9);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const Camera camera = ::rangebrep::testing::PinholeCamera(240, 180, 200.0);
+  constexpr int kWallRows = 60;
+  const PointGrid grid = ::rangebrep::testing::Grid(camera, [&](int u, int v) {
+    const double z = v < kWallRows ? 6000.0 + 3.0 * u : 1000.0 + 0.5 * v;
+    return z + 1.43e-6 * z * z * unit(random);
+  });
+  const SegmentationResult result = SegmentPointGrid(grid);
+  std::map<int, int> wall;
+  for (int v = 0; v < kWallRows; ++v) {
+    for (int u = 0; u < camera.width; ++u) {
+      ++wall[result.segmentation.labels[grid.Index(u, v)]];
+    }
+  }
+  int largest = 0;
+  for (const auto& [label, count] : wall) {
+    if (label > 0) largest = std::max(largest, count);
+  }
+  // (At the table's noise the wall's plane reaches 97 % of its pixels.)
+  EXPECT_GE(largest, 0.99 * kWallRows * camera.width) << largest;
 }
 
 }  // namespace

@@ -52,8 +52,9 @@ struct RegionOptions {
   // (NoiseModel::PlanarLimit at this many standard deviations).
   double merge_significance = 2.5;
   // Regions grow over the pixels within this many sigmas of their plane,
-  // sigma the larger of the fit's rms and the depth noise, measured along
-  // the ray at the region's centroid.
+  // sigma the larger of the fit's rms and the depth noise (the noise
+  // model's at the region's depth, at least the image's robust estimate),
+  // measured along the ray at the region's centroid.
   double grow_distance_sigmas = 5.0;
   // ... the fit's rms along the ray counting up to this many noise sigmas.
   double grow_max_rough_sigmas = 6.0;

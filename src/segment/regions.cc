@@ -656,16 +656,21 @@ class Segmenter {
       // The fit's rms along the ray counts up to grow_max_rough_sigmas noise
       // sigmas: an edge-on face's rms (its mixed pixels) over a cosine near
       // 0 would otherwise let it reach across every face beside its line.
-      const double rough_ray = std::min(
-          f.rms / cosine, options_.grow_max_rough_sigmas * jumps_.noise_sigma);
-      const double tolerance = options_.grow_distance_sigmas *
-                               std::max(rough_ray, jumps_.noise_sigma) * cosine;
+      // The depth noise there: the noise model's at the centroid's depth (a
+      // Kinect's grows tenfold across a room), at least the image's robust
+      // estimate.
+      const double sigma =
+          std::max(jumps_.noise_sigma, noise_.DepthSigma(c.z()));
+      const double rough_ray =
+          std::min(f.rms / cosine, options_.grow_max_rough_sigmas * sigma);
+      const double tolerance =
+          options_.grow_distance_sigmas * std::max(rough_ray, sigma) * cosine;
       // Rough regions (warped faces, or two faces no merge should have
       // joined) reach farther, but do not rank their pixels nearer for
       // it: a pixel joins first the region it lies nearest to, measured
       // against at most a noise-level region's tolerance.
-      const double rank_distance = std::min(
-          tolerance, options_.grow_distance_sigmas * jumps_.noise_sigma);
+      const double rank_distance =
+          std::min(tolerance, options_.grow_distance_sigmas * sigma);
       planes[k].plane = f.plane;
       planes[k].inverse_tolerance = tolerance > 0.0 ? 1.0 / tolerance : 0.0;
       planes[k].inverse_rank_distance =
