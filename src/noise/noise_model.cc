@@ -182,23 +182,26 @@ double Planarity(const PointGrid& grid, const NoiseModel& model,
 double QuantisationGrowth(const PointGrid& grid) {
   const double step = grid.depth_step;
   if (!(step > 0.0)) return 0.0;
+  auto each_sample = [&](auto&& visit) {
+    for (size_t i = 0; i < grid.valid.size(); ++i) {
+      if (grid.valid[i]) visit(grid.point_cam[i].z());
+    }
+  };
   double z_min = std::numeric_limits<double>::infinity(), z_max = -z_min;
   int valid = 0;
-  for (size_t i = 0; i < grid.valid.size(); ++i) {
-    if (!grid.valid[i]) continue;
-    const double z = grid.point_cam[i].z();
+  each_sample([&](double z) {
     z_min = std::min(z_min, z);
     z_max = std::max(z_max, z);
     ++valid;
-  }
+  });
   constexpr double kMaxLevels = 1 << 20;
   if (valid < 1000 || !((z_max - z_min) / step < kMaxLevels)) return 0.0;
   const int levels = static_cast<int>(std::lround((z_max - z_min) / step)) + 1;
   std::vector<int> count(levels + 2, 0);  // framed by an empty level
-  for (size_t i = 0; i < grid.valid.size(); ++i) {
-    if (!grid.valid[i]) continue;
-    ++count[1 + std::lround((grid.point_cam[i].z() - z_min) / step)];
-  }
+  const double per_step = 1.0 / step;
+  each_sample([&](double z) {
+    ++count[1 + static_cast<int>((z - z_min) * per_step + 0.5)];
+  });
   constexpr int kRanges = 6;
   std::vector<double> growth;
   int level = 1;

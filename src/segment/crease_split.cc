@@ -462,13 +462,17 @@ int FindSplit(const PointGrid& grid,
   // does, those the parts leave are the data's own (a patch of scanner
   // noise by a crease), and the fewest planes that explain the rest win.
   bool outliers_count = true;
-  auto explained = [&](const PartFit& fit, int stride) {
-    return (!outliers_count ||
-            fit.outlier_share <= options.max_outlier_share) &&
-           fit.trimmed_ms <=
-               noise.PlanarLimit(fit.noise_sigma,
-                                 std::sqrt(fit.count * stride * stride),
-                                 fit.count, options.significance);
+  // The k whose split failed on its outliers alone (then worth a second
+  // try without them).
+  std::vector<uint8_t> outliers_only(options.max_parts + 1, 0);
+  auto planar = [&](const PartFit& fit, int stride) {
+    return fit.trimmed_ms <=
+           noise.PlanarLimit(fit.noise_sigma,
+                             std::sqrt(fit.count * stride * stride), fit.count,
+                             options.significance);
+  };
+  auto few_outliers = [&](const PartFit& fit) {
+    return !outliers_count || fit.outlier_share <= options.max_outlier_share;
   };
   in_part->assign(pixels.size(), 0);
   std::vector<int> everyone(pixels.size());
@@ -513,13 +517,14 @@ int FindSplit(const PointGrid& grid,
   // apart), each at an angle to the nearest other.
   auto passes = [&](int k, const PartFit& base, int listed_stride) {
     double rss = 0.0, nearest_deg = 180.0;
-    bool all_explained = true;
+    bool all_planar = true, all_few_outliers = true;
     for (int part = 0; part < k; ++part) {
       const PartFit& fit = fits[part];
       if (fit.count * listed_stride * listed_stride < options.min_part_pixels) {
         return false;
       }
-      all_explained &= explained(fit, listed_stride);
+      all_planar &= planar(fit, listed_stride);
+      all_few_outliers &= few_outliers(fit);
       for (int other = part + 1; other < k; ++other) {
         const double c = std::min(
             1.0,
@@ -531,9 +536,12 @@ int FindSplit(const PointGrid& grid,
     // What one plane leaves over the k planes, in its noise variances. (On
     // a lattice the sums stand for listed_stride^2 times as many pixels: the
     // lattice screens, the full test decides.)
-    return all_explained && nearest_deg >= min_angle_deg &&
-           (base.rss - rss) / (sigma * sigma) * listed_stride * listed_stride >=
-               options.min_gain * (k - 1);
+    const bool rest =
+        all_planar && nearest_deg >= min_angle_deg &&
+        (base.rss - rss) / (sigma * sigma) * listed_stride * listed_stride >=
+            options.min_gain * (k - 1);
+    if (rest && !all_few_outliers) outliers_only[k] = 1;
+    return rest && all_few_outliers;
   };
   // How far the points spread beyond what the noise allows, summed (what
   // the planes must remove to explain them).
@@ -604,7 +612,7 @@ int FindSplit(const PointGrid& grid,
   }
   outliers_count = false;
   for (int k = 2; k <= options.max_parts; ++k) {
-    if (split_lattice(k) && split_all(k)) return k;
+    if (outliers_only[k] && split_lattice(k) && split_all(k)) return k;
   }
   return 0;
 }
