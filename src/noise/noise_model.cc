@@ -174,11 +174,11 @@ double Planarity(const PointGrid& grid, const NoiseModel& model,
 // The growth of the depth step with depth, q in step = q Z^2 (0: none
 // beyond the image's own step): where a sensor measured coarser than the
 // image stores, the histogram of depth levels is a comb, most pixels on
-// levels that hold at least twice as many as each neighbour (and 20
-// pixels or more on average). Over six
-// depth ranges of equal pixel counts, a comb's period in levels is the
-// range's span over its peaks; q is the median of the ranges' step / Z^2
-// where the comb is coarser than 1.5 levels, in two ranges at least.
+// peaks, levels that hold at least twice as many as each neighbour (and
+// 20 pixels or more on average). Over six depth ranges of equal pixel
+// counts, a comb's period in levels is the range's span over its peaks;
+// q is the median of the ranges' step / Z^2 where the comb is coarser
+// than 1.5 levels, in two ranges at least.
 double QuantisationGrowth(const PointGrid& grid) {
   const double step = grid.depth_step;
   if (!(step > 0.0)) return 0.0;

@@ -42,8 +42,9 @@ double NormalErrorDeg(const segment_internal::PointMoments& moments, int weight,
          180.0 / M_PI;
 }
 
-// The standard deviation of distances from a plane, from their median
-// (absolute values; outliers at a region's rim sway it little).
+// The standard deviation of distances from a plane, from the lower
+// quartile of their absolute values (a quarter of |N(0, s)| lies under
+// 0.3186 s): outliers at a narrow region's rim, even many, sway it little.
 double RobustScatter(std::vector<float>& distances) {
   if (distances.empty()) return 0.0;
   auto quartile = distances.begin() + distances.size() / 4;
