@@ -174,5 +174,32 @@ TEST(SegmentationScenes, AFarWallIsOneRegionAtItsOwnNoise) {
   EXPECT_GE(largest, 0.99 * kWallRows * camera.width) << largest;
 }
 
+// The same wall as a strip 10 rows high: too low for the 15-pixel normals
+// and too noisy for the finer ones, so no scale seeds it; what is left
+// over becomes a region when one plane fits it within the noise at its
+// own depth (at the table's noise nothing of it was labelled).
+TEST(SegmentationScenes, AFarStripNoNormalSeedsIsARegion) {
+  std::mt19937 random(9);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const Camera camera = ::rangebrep::testing::PinholeCamera(240, 180, 200.0);
+  constexpr int kWallRows = 10;
+  const PointGrid grid = ::rangebrep::testing::Grid(camera, [&](int u, int v) {
+    const double z = v < kWallRows ? 6000.0 + 3.0 * u : 1000.0 + 0.5 * v;
+    return z + 1.43e-6 * z * z * unit(random);
+  });
+  const SegmentationResult result = SegmentPointGrid(grid);
+  std::map<int, int> wall;
+  for (int v = 0; v < kWallRows; ++v) {
+    for (int u = 0; u < camera.width; ++u) {
+      ++wall[result.segmentation.labels[grid.Index(u, v)]];
+    }
+  }
+  int largest = 0;
+  for (const auto& [label, count] : wall) {
+    if (label > 0) largest = std::max(largest, count);
+  }
+  EXPECT_GE(largest, 0.95 * kWallRows * camera.width) << largest;
+}
+
 }  // namespace
 }  // namespace rangebrep

@@ -68,7 +68,9 @@ struct RegionOptions {
   // plane at the end, whatever the distance (mixed pixels, outliers).
   int fill_passes = 0;
   // Connected pixels no scale could seed become a region when one plane
-  // fits them with an rms below this many noise sigmas (0: never).
+  // fits them with an rms below this many noise sigmas (the noise model's
+  // along the plane's normal there, at least the image's robust estimate;
+  // 0: never).
   double leftover_rms_sigmas = 3.0;
   void Check() const;
 };

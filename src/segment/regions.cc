@@ -459,7 +459,13 @@ class Segmenter {
       Plane plane;
       double rms;
       if (!sums.Moments().Fit(grid_.camera, &plane, &rms)) continue;
-      if (rms > options_.leftover_rms_sigmas * jumps_.noise_sigma) continue;
+      // At the noise model's noise there, as the growth (at least the
+      // image's robust estimate).
+      const double sigma =
+          std::max(jumps_.noise_sigma,
+                   noise_.NormalSigma(grid_.camera, sums.Moments().Centroid(),
+                                      plane.normal_cam));
+      if (rms > options_.leftover_rms_sigmas * sigma) continue;
       ++last_label_;
       for (int k = 0; k < size; ++k) grown_[queue[k]] = last_label_;
       seed_pixels_.resize(from + size);
