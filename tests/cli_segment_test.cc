@@ -161,8 +161,8 @@ TEST(SegcompCli, LabelledRangeImages) {
 }
 
 // The NYU Kinect frames of ../shared (the targets: 0.55 of the true planes,
-// at most 8 noise regions a frame; held here where they are today, 0.528
-// and 31.9).
+// at most 8 noise regions a frame; held here where they are today, 0.537
+// and 31.2).
 TEST(SegcompCli, TableOfTheSharedNyuFrames) {
   RANGEBREP_REQUIRE_SHARED(nyu, "nyu");
   const auto result = RunCli("segcomp " + Quote(nyu));
