@@ -146,22 +146,20 @@ TEST(SegmentationScenes, SharedScenes) {
   EXPECT_GE(count, 12);
 }
 
-// A Kinect's noise grows as Z^2: a wall at 6 m (51 mm of noise) above a
-// table at 1 m (1.4 mm), most of the image. The wall's regions grow with
-// the noise at their own depth, not the image's (the table's), so the wall
-// is one region to its last pixels.
-TEST(SegmentationScenes, AFarWallIsOneRegionAtItsOwnNoise) {
+// A Kinect's noise grows as Z^2: a wall at 6 m (51 mm of noise) in the top
+// wall_rows rows above a table at 1 m (1.4 mm), the rest of the image.
+// Returns the most wall pixels one region holds.
+int LargestWallRegion(int wall_rows) {
   std::mt19937 random(9);
   std::normal_distribution<double> unit(0.0, 1.0);
   const Camera camera = ::rangebrep::testing::PinholeCamera(240, 180, 200.0);
-  constexpr int kWallRows = 60;
   const PointGrid grid = ::rangebrep::testing::Grid(camera, [&](int u, int v) {
-    const double z = v < kWallRows ? 6000.0 + 3.0 * u : 1000.0 + 0.5 * v;
+    const double z = v < wall_rows ? 6000.0 + 3.0 * u : 1000.0 + 0.5 * v;
     return z + 1.43e-6 * z * z * unit(random);
   });
   const SegmentationResult result = SegmentPointGrid(grid);
   std::map<int, int> wall;
-  for (int v = 0; v < kWallRows; ++v) {
+  for (int v = 0; v < wall_rows; ++v) {
     for (int u = 0; u < camera.width; ++u) {
       ++wall[result.segmentation.labels[grid.Index(u, v)]];
     }
@@ -170,8 +168,14 @@ TEST(SegmentationScenes, AFarWallIsOneRegionAtItsOwnNoise) {
   for (const auto& [label, count] : wall) {
     if (label > 0) largest = std::max(largest, count);
   }
-  // (At the table's noise the wall's plane reaches 97 % of its pixels.)
-  EXPECT_GE(largest, 0.99 * kWallRows * camera.width) << largest;
+  return largest;
+}
+
+// The wall's regions grow with the noise at their own depth, not the
+// image's (the table's), so the wall is one region to its last pixels. (At
+// the table's noise the wall's plane reaches 97 % of its pixels.)
+TEST(SegmentationScenes, AFarWallIsOneRegionAtItsOwnNoise) {
+  EXPECT_GE(LargestWallRegion(60), 0.99 * 60 * 240);
 }
 
 // The same wall as a strip 10 rows high: too low for the 15-pixel normals
@@ -179,26 +183,7 @@ TEST(SegmentationScenes, AFarWallIsOneRegionAtItsOwnNoise) {
 // over becomes a region when one plane fits it within the noise at its
 // own depth (at the table's noise nothing of it was labelled).
 TEST(SegmentationScenes, AFarStripNoNormalSeedsIsARegion) {
-  std::mt19937 random(9);
-  std::normal_distribution<double> unit(0.0, 1.0);
-  const Camera camera = ::rangebrep::testing::PinholeCamera(240, 180, 200.0);
-  constexpr int kWallRows = 10;
-  const PointGrid grid = ::rangebrep::testing::Grid(camera, [&](int u, int v) {
-    const double z = v < kWallRows ? 6000.0 + 3.0 * u : 1000.0 + 0.5 * v;
-    return z + 1.43e-6 * z * z * unit(random);
-  });
-  const SegmentationResult result = SegmentPointGrid(grid);
-  std::map<int, int> wall;
-  for (int v = 0; v < kWallRows; ++v) {
-    for (int u = 0; u < camera.width; ++u) {
-      ++wall[result.segmentation.labels[grid.Index(u, v)]];
-    }
-  }
-  int largest = 0;
-  for (const auto& [label, count] : wall) {
-    if (label > 0) largest = std::max(largest, count);
-  }
-  EXPECT_GE(largest, 0.95 * kWallRows * camera.width) << largest;
+  EXPECT_GE(LargestWallRegion(10), 0.95 * 10 * 240);
 }
 
 }  // namespace

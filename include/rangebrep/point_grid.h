@@ -26,7 +26,13 @@ struct PointGrid {
 
   int Index(int u, int v) const { return v * width + u; }
   int CountValid() const;
-  // The largest depth of a valid point (0 if none).
+  // The smallest and the largest depth of a valid point (0 and 0 if none).
+  struct DepthRange {
+    double nearest = 0.0;
+    double deepest = 0.0;
+  };
+  DepthRange Depths() const;
+  // Depths().deepest.
   double DeepestZ() const;
 };
 

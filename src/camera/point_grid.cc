@@ -11,13 +11,20 @@ int PointGrid::CountValid() const {
   return static_cast<int>(std::count(valid.begin(), valid.end(), 1));
 }
 
-double PointGrid::DeepestZ() const {
-  double deepest = 0.0;
+PointGrid::DepthRange PointGrid::Depths() const {
+  DepthRange range;
+  bool any = false;
   for (size_t i = 0; i < point_cam.size(); ++i) {
-    if (valid[i]) deepest = std::max(deepest, point_cam[i].z());
+    if (!valid[i]) continue;
+    const double z = point_cam[i].z();
+    range.nearest = any ? std::min(range.nearest, z) : z;
+    range.deepest = any ? std::max(range.deepest, z) : z;
+    any = true;
   }
-  return deepest;
+  return range;
 }
+
+double PointGrid::DeepestZ() const { return Depths().deepest; }
 
 PointGrid MakePointGrid(const RangeImage& image, const Camera& camera) {
   if (image.width != camera.width || image.height != camera.height) {

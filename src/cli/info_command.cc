@@ -2,7 +2,6 @@
 // them, the first check a user makes of a new scanner's files.
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <memory>
 #include <string>
 
@@ -34,12 +33,8 @@ void RegisterInfo(CLI::App& app) {
     const DepthInput input = ReadDepthInput(args->input, args->read);
     const PointGrid grid = MakePointGrid(input.image, input.camera);
     const Camera& c = input.camera;
-    double z_min = std::numeric_limits<double>::infinity(), z_max = -z_min;
-    for (size_t i = 0; i < grid.valid.size(); ++i) {
-      if (!grid.valid[i]) continue;
-      z_min = std::min(z_min, grid.point_cam[i].z());
-      z_max = std::max(z_max, grid.point_cam[i].z());
-    }
+    const PointGrid::DepthRange depths = grid.Depths();
+    const double z_min = depths.nearest, z_max = depths.deepest;
     const int valid = grid.CountValid();
     std::printf("%s: %dx%d, %s camera", input.depth_path.c_str(), c.width,
                 c.height, CameraModelName(c.model));

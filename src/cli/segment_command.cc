@@ -1,9 +1,7 @@
 // rangebrep segment INPUT --labels OUT.png [--ms-seg OUT.ms-seg]: the planar
 // regions of a range image (thesis 3.2.1-3.2.6).
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -85,17 +83,12 @@ void RegisterSegment(CLI::App& app) {
       throw;
     }
     // The noise model's depth noise over the image's depths.
-    double z_min = std::numeric_limits<double>::infinity(), z_max = 0.0;
-    for (size_t i = 0; i < grid.valid.size(); ++i) {
-      if (!grid.valid[i]) continue;
-      z_min = std::min(z_min, grid.point_cam[i].z());
-      z_max = std::max(z_max, grid.point_cam[i].z());
-    }
+    const PointGrid::DepthRange depths = grid.Depths();
     std::printf(
         "%s: %d regions, %zu jump lines (depth noise %.3g to %.3g), %.1f ms\n",
         depth_path.c_str(), regions, result.jump_lines.size(),
-        result.noise.DepthSigma(z_min), result.noise.DepthSigma(z_max),
-        result.timings.TotalMs());
+        result.noise.DepthSigma(depths.nearest),
+        result.noise.DepthSigma(depths.deepest), result.timings.TotalMs());
   });
 }
 

@@ -8,7 +8,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -182,26 +181,19 @@ double Planarity(const PointGrid& grid, const NoiseModel& model,
 double QuantisationGrowth(const PointGrid& grid) {
   const double step = grid.depth_step;
   if (!(step > 0.0)) return 0.0;
-  auto each_sample = [&](auto&& visit) {
-    for (size_t i = 0; i < grid.valid.size(); ++i) {
-      if (grid.valid[i]) visit(grid.point_cam[i].z());
-    }
-  };
-  double z_min = std::numeric_limits<double>::infinity(), z_max = -z_min;
-  int valid = 0;
-  each_sample([&](double z) {
-    z_min = std::min(z_min, z);
-    z_max = std::max(z_max, z);
-    ++valid;
-  });
+  const int valid = grid.CountValid();
+  const PointGrid::DepthRange depths = grid.Depths();
+  const double z_min = depths.nearest, z_max = depths.deepest;
   constexpr double kMaxLevels = 1 << 20;
   if (valid < 1000 || !((z_max - z_min) / step < kMaxLevels)) return 0.0;
   const int levels = static_cast<int>(std::lround((z_max - z_min) / step)) + 1;
   std::vector<int> count(levels + 2, 0);  // framed by an empty level
   const double per_step = 1.0 / step;
-  each_sample([&](double z) {
-    ++count[1 + static_cast<int>((z - z_min) * per_step + 0.5)];
-  });
+  for (size_t i = 0; i < grid.valid.size(); ++i) {
+    if (!grid.valid[i]) continue;
+    ++count[1 +
+            static_cast<int>((grid.point_cam[i].z() - z_min) * per_step + 0.5)];
+  }
   constexpr int kRanges = 6;
   std::vector<double> growth;
   int level = 1;

@@ -152,13 +152,8 @@ void WriteSegmentationDebug(const std::string& dir, const PointGrid& grid,
   // The noise model: in words, and each pixel's depth noise as grey, the
   // largest white.
   {
-    double largest = 0.0;
-    for (size_t i = 0; i < grid.valid.size(); ++i) {
-      if (grid.valid[i]) {
-        largest =
-            std::max(largest, result.noise.DepthSigma(grid.point_cam[i].z()));
-      }
-    }
+    // (Depth noise grows with depth: the deepest point's is the largest.)
+    const double largest = result.noise.DepthSigma(grid.DeepestZ());
     Rgb noise(grid.width, grid.height);
     for (size_t i = 0; i < grid.valid.size(); ++i) {
       if (!grid.valid[i] || !(largest > 0)) continue;

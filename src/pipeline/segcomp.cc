@@ -43,12 +43,11 @@ SegcompSummary RunSegcomp(const std::string& dir,
                      "NAME.depth.png with NAME.labels.png");
   }
   std::sort(inputs.begin(), inputs.end());
-  const std::vector<std::string>& ranges = inputs;
 
   SegcompSummary summary;
   double angle_sum = 0.0;
   int angle_count = 0;
-  for (const std::string& path : ranges) {
+  for (const std::string& path : inputs) {
     const DepthInput input = ReadDepthInput(path);
     const PointGrid grid = MakePointGrid(input.image, input.camera);
     const SegmentationResult result = SegmentPointGrid(grid, segmentation);
